@@ -1,0 +1,17 @@
+# The kernels: one module per file, compiled into one static library.
+# Order matters only for module dependencies, which meson resolves.
+kernel_sources = files(
+  'pyfric_kinds.f90',
+  'pyfric_surface.f90',
+)
+
+kernel_lib = static_library(
+  'pyfric_kernels',
+  kernel_sources,
+  dependencies: [fftw],
+  fortran_args: fortran_args,
+  pic: true,
+)
+
+# The single f2py-facing file.
+f2py_source = files('kernels.f90')

@@ -1,0 +1,37 @@
+project(
+  'pyfric',
+  ['c', 'fortran'],
+  version: '0.1.0',
+  meson_version: '>= 1.1.0',
+  default_options: [
+    # release = -O3: the kernels are tight loops over sites and lanes whose
+    # cost is the whole run time of a sweep; -O2 would leave the lane loops
+    # un-vectorised on gfortran 12.
+    'buildtype=release',
+    'b_ndebug=if-release',
+    'warning_level=2',
+  ],
+)
+
+py = import('python').find_installation(pure: false)
+py_dep = py.dependency()
+fc = meson.get_compiler('fortran')
+
+fftw = dependency('fftw3')
+
+fortran_args = [
+  # pkg-config drops -I/usr/include (a system path), but gfortran needs it
+  # to find the `include 'fftw3.f03'` file, so it is passed explicitly.
+  '-I' + fftw.get_variable(pkgconfig: 'includedir'),
+  # No -ffast-math: NaN (no contact) and exact IEEE comparisons are part
+  # of the results, and tests compare with NumPy to 1e-12.
+]
+if get_option('native_arch')
+  # The lane loops of the chain kernel vectorise to the widest SIMD the
+  # CPU has (AVX-512 on the development and CI machines).  Off for
+  # portable builds: meson setup -Dnative_arch=false.
+  fortran_args += fc.get_supported_arguments('-march=native')
+endif
+
+subdir('fortran')
+subdir('pyfric')

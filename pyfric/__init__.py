@@ -1,0 +1,24 @@
+"""pyfric: friction of a Kelvin-chain elastomer on self-affine rough surfaces.
+
+Reproduces and extends "Friction between a temperature dependent
+viscoelastic body and a rough surface" (method of dimensionality
+reduction, thermally activated viscosity).  Equation numbers in docstrings
+are the paper's; MODEL.md fixes what the paper leaves open.
+
+Modules
+-------
+surface
+    Self-affine random profiles (eqs 2-9) and their RMS slopes (eqs 3-5,
+    14, 55).
+"""
+
+from importlib.metadata import PackageNotFoundError, version as _version
+
+from . import surface
+
+try:
+    __version__ = _version("pyfric")
+except PackageNotFoundError:  # running from a source tree without install
+    __version__ = "0.0.0+unknown"
+
+__all__ = ["surface", "__version__"]

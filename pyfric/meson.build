@@ -1,0 +1,51 @@
+# Relative paths: meson refuses absolute include paths inside the source
+# tree, which is where numpy lives when the virtual environment is .venv/.
+_relpath = 'import os, sys, numpy, numpy.f2py; print(os.path.relpath(@0@, sys.argv[1]))'
+incdir_numpy = run_command(
+  py, ['-c', _relpath.format('numpy.get_include()'), meson.current_source_dir()],
+  check: true,
+).stdout().strip()
+incdir_f2py = run_command(
+  py, ['-c', _relpath.format('numpy.f2py.get_include()'), meson.current_source_dir()],
+  check: true,
+).stdout().strip()
+
+# fortranobject.c is f2py's runtime support; compiled once, as its own
+# static library, without our warnings (it is not our code).
+fortranobject_lib = static_library(
+  '_fortranobject',
+  incdir_f2py / 'fortranobject.c',
+  dependencies: py_dep,
+  include_directories: [incdir_numpy, incdir_f2py],
+  c_args: ['-w'],
+  pic: true,
+)
+
+kernels_c = custom_target(
+  'kernels_module',
+  input: f2py_source,
+  output: ['_kernelsmodule.c'],
+  command: [py, '-m', 'numpy.f2py', '@INPUT@', '-m', '_kernels',
+            '--lower', '--build-dir', '@OUTDIR@'],
+)
+
+py.extension_module(
+  '_kernels',
+  [kernels_c, f2py_source],
+  include_directories: [incdir_numpy, incdir_f2py],
+  link_with: [kernel_lib, fortranobject_lib],
+  dependencies: [py_dep, fftw],
+  fortran_args: fortran_args,
+  c_args: ['-w'],
+  install: true,
+  subdir: 'pyfric',
+)
+
+py.install_sources(
+  [
+    '__init__.py',
+    '_validate.py',
+    'surface.py',
+  ],
+  subdir: 'pyfric',
+)

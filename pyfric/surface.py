@@ -1,0 +1,361 @@
+"""Self-affine random rough profiles (paper section 2.1-2.2, MODEL.md section 2).
+
+A profile of ``n`` sites over a periodic length ``L`` (spacing
+``dx = L/n``) is synthesised in Fortran by an inverse real FFT (FFTW) of
+amplitudes ``|B_k| ~ sqrt(C1d(q_k)) = q_k**(-H-1/2)`` for
+``q_k = 2*pi*k/L``, ``k = 1 .. n//2`` (so ``q_i = 2*pi/L``,
+``q_f = pi/dx``, eq 8) with uniformly random phases, then rescaled to RMS
+exactly ``h`` (mean exactly 0).
+
+Two different "RMS slopes" appear in the paper and both are offered here,
+named apart:
+
+* the **discrete** slope of eq 14 (periodic forward difference), which is
+  what normalises mu and defines vH: :func:`rms_slope` measures it on a
+  profile, :func:`rms_slope_exact` gives its exact value from the
+  amplitudes (Parseval; every realization has the same value);
+* the **continuum** slope of the spectrum, eqs 3-5 and eq 55, which ignores
+  the finite-difference filter and is larger (at the paper's values with
+  H = 0.7: 0.00330 from eq 14, 0.00502 from eq 55).
+
+Random phases come from one child of a ``numpy.random.SeedSequence`` per
+realization: realization ``r`` is the same whether it is asked for alone,
+in a batch of 200, or in any chunk of a sweep.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _validate as _v
+from ._kernels import surface_synthesize as _surface_synthesize
+
+__all__ = [
+    "self_affine",
+    "phases",
+    "rms_slope",
+    "rms_slope_exact",
+    "power_spectrum",
+    "rms_height_continuum",
+    "rms_slope_continuum",
+    "rms_slope_from_height",
+    "rms_slope_scale_separated",
+    "rms_slope_eq55",
+    "cutoffs",
+]
+
+
+# --------------------------------------------------------------------------
+# Random phases
+# --------------------------------------------------------------------------
+
+def _root_seed_sequence(seed) -> np.random.SeedSequence:
+    """The SeedSequence whose children seed the realizations.
+
+    An int (or None) seeds a new SeedSequence; a SeedSequence is used as
+    given (without spawning from it, so it is never mutated and the same
+    object always gives the same surfaces); a Generator contributes fresh
+    entropy drawn from it, so two calls with one Generator differ while two
+    equally seeded Generators agree.
+    """
+    if isinstance(seed, np.random.SeedSequence):
+        return seed
+    if isinstance(seed, np.random.Generator):
+        return np.random.SeedSequence(seed.integers(0, 2**63, size=4).tolist())
+    if seed is None or isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
+        if seed is not None and seed < 0:
+            raise ValueError(f"seed must be a non-negative integer, got {seed}")
+        return np.random.SeedSequence(None if seed is None else int(seed))
+    raise ValueError(
+        "seed must be None, a non-negative int, a numpy SeedSequence or a "
+        f"numpy Generator, got {type(seed).__name__}"
+    )
+
+
+def _child(root: np.random.SeedSequence, index: int) -> np.random.SeedSequence:
+    # The same child SeedSequence.spawn would make as its index-th child,
+    # built directly so that any realization can be made on its own.
+    return np.random.SeedSequence(
+        root.entropy, spawn_key=(*root.spawn_key, index), pool_size=root.pool_size
+    )
+
+
+def phases(n, realizations=1, seed=None, *, first_realization=0) -> np.ndarray:
+    """Random phases theta_k in [0, 2*pi) of the Fourier coefficients (eq 9).
+
+    Parameters
+    ----------
+    n : int
+        Number of sites (>= 4).
+    realizations : int
+        Number of realizations R (>= 1).
+    seed : None, int, SeedSequence or Generator
+        See :func:`self_affine`.
+    first_realization : int
+        Index of the first realization: the phases of realization ``r`` come
+        from child ``r`` of the root SeedSequence.
+
+    Returns
+    -------
+    ndarray, shape (realizations, n // 2)
+        ``theta[r, k-1]`` is the phase of wave number ``q_k``.
+    """
+    n = _v.integer("n", n, minimum=4)
+    realizations = _v.integer("realizations", realizations, minimum=1)
+    first_realization = _v.integer("first_realization", first_realization, minimum=0)
+    root = _root_seed_sequence(seed)
+    out = np.empty((realizations, n // 2))
+    for j in range(realizations):
+        rng = np.random.Generator(np.random.PCG64(_child(root, first_realization + j)))
+        out[j] = rng.uniform(0.0, 2.0 * np.pi, size=n // 2)
+    return out
+
+
+# --------------------------------------------------------------------------
+# Synthesis
+# --------------------------------------------------------------------------
+
+def _check_surface_args(n, length, rms_height, hurst):
+    n = _v.integer("n", n, minimum=4)
+    length = _v.real("length", length, low=0.0, low_open=True)
+    rms_height = _v.real("rms_height", rms_height, low=0.0)
+    hurst = _v.real("hurst", hurst, low=0.0, high=1.0)
+    return n, length, rms_height, hurst
+
+
+def synthesize_from_phases(n, rms_height, hurst, theta) -> np.ndarray:
+    """Profiles from given phases (the Fortran/FFTW kernel), shape (R, n).
+
+    ``theta`` has shape (R, n // 2) as returned by :func:`phases`.  Mostly
+    for tests and benchmarks; :func:`self_affine` is the usual entry point.
+    """
+    n = _v.integer("n", n, minimum=4)
+    rms_height = _v.real("rms_height", rms_height, low=0.0)
+    hurst = _v.real("hurst", hurst, low=0.0, high=1.0)
+    theta = _v.real_array("theta", theta, ndim=2)
+    if theta.shape[1] != n // 2:
+        raise ValueError(
+            f"theta must have shape (realizations, n // 2 = {n // 2}), got {theta.shape}"
+        )
+    nr = theta.shape[0]
+    # Fortran wants (n//2, R) column-major: the transpose of a C (R, n//2)
+    # array is exactly that, without a copy.  Keywords always: f2py
+    # reorders arguments whose size it can infer.
+    z, status = _surface_synthesize(
+        n=n, m=n // 2, nr=nr, hurst=hurst, rms_height=rms_height, phases=theta.T
+    )
+    if status != 0:
+        raise _v.status_error("surface_synthesize", status)
+    return z.T
+
+
+def self_affine(
+    n,
+    length,
+    rms_height,
+    hurst,
+    *,
+    realizations=1,
+    seed=None,
+    first_realization=0,
+) -> np.ndarray:
+    """Random self-affine periodic profiles (eqs 2, 6-9; MODEL.md section 2).
+
+    Parameters
+    ----------
+    n : int
+        Number of sites N (>= 4); the spacing is ``dx = length / n``.
+    length : float
+        Profile length L in metres (> 0).
+    rms_height : float
+        RMS height h in metres (>= 0); every realization is rescaled to RMS
+        exactly h with mean exactly 0.
+    hurst : float
+        Hurst exponent H in [0, 1]; C1d(q) ~ q**(-2H-1) between
+        q_i = 2*pi/L and q_f = pi/dx (eq 2).  H = 0 and H = 1 are allowed
+        (the cutoffs keep everything finite).
+    realizations : int
+        Number of independent realizations R (>= 1).
+    seed : None, int, numpy.random.SeedSequence or numpy.random.Generator
+        Source of the random phases.  Realization r uses child r of the root
+        SeedSequence, so it does not depend on the batch it is made in.
+    first_realization : int
+        Index of the first realization returned (for chunked sweeps).
+
+    Returns
+    -------
+    ndarray, shape (realizations, n)
+        Heights z0 in metres.  Site i sits at x = i*dx.
+    """
+    n, length, rms_height, hurst = _check_surface_args(n, length, rms_height, hurst)
+    theta = phases(n, realizations, seed, first_realization=first_realization)
+    return synthesize_from_phases(n, rms_height, hurst, theta)
+
+
+# --------------------------------------------------------------------------
+# Slopes
+# --------------------------------------------------------------------------
+
+def rms_slope(profile, dx) -> np.ndarray | float:
+    """Measured discrete RMS slope of eq 14 (periodic forward difference).
+
+    ``sqrt(mean(((z[i+1] - z[i]) / dx)**2))`` with ``z[n] = z[0]``, over
+    the last axis.  This is the slope that normalises mu and defines vH.
+
+    Parameters
+    ----------
+    profile : array_like, shape (..., n)
+        Heights in metres.
+    dx : float
+        Site spacing in metres (> 0).
+
+    Returns
+    -------
+    float or ndarray of shape (...)
+        Dimensionless slope.
+    """
+    z = _v.real_array("profile", profile, min_size=2)
+    dx = _v.real("dx", dx, low=0.0, low_open=True)
+    s = (np.roll(z, -1, axis=-1) - z) / dx
+    out = np.sqrt(np.mean(s * s, axis=-1))
+    return float(out) if out.ndim == 0 else out
+
+
+def _discrete_power(n, hurst):
+    """|B_k|**2 weights of the Hermitian spectrum, k = 1 .. n//2, and k."""
+    k = np.arange(1, n // 2 + 1, dtype=np.float64)
+    w = 2.0 * k ** (-(2.0 * hurst + 1.0))
+    if n % 2 == 0:
+        w[-1] *= 0.5  # the Nyquist coefficient appears once, not twice
+    return k, w
+
+
+def rms_slope_exact(n, length, rms_height, hurst) -> float:
+    """Exact discrete RMS slope of eq 14 for every synthesized realization.
+
+    By Parseval, the forward difference multiplies coefficient k by
+    ``exp(2*pi*i*k/n) - 1`` (squared modulus ``4*sin(pi*k/n)**2``), so the
+    eq 14 slope of a profile built by :func:`self_affine` depends only on
+    the amplitudes, not on the phases::
+
+        gradz**2 = (h/dx)**2 * sum_k P_k 4 sin(pi k/n)**2 / sum_k P_k
+
+    with P_k the power of coefficient k.  This is the value MODEL.md calls
+    the ensemble gradz (0.00330 for the paper's parameters at H = 0.7).
+    """
+    n, length, rms_height, hurst = _check_surface_args(n, length, rms_height, hurst)
+    dx = length / n
+    k, w = _discrete_power(n, hurst)
+    ratio = np.sum(w * 4.0 * np.sin(np.pi * k / n) ** 2) / np.sum(w)
+    return float(rms_height / dx * np.sqrt(ratio))
+
+
+def cutoffs(n, length):
+    """Cut-off wave numbers (q_i, q_f) = (2*pi/L, pi/dx) of eq 8, in 1/m."""
+    n = _v.integer("n", n, minimum=4)
+    length = _v.real("length", length, low=0.0, low_open=True)
+    return 2.0 * np.pi / length, np.pi * n / length
+
+
+def power_spectrum(q, hurst, q_i, q_f, c0=1.0) -> np.ndarray:
+    """C1d(q) of eq 2, in m^3 (times c0): ``c0 q_f**-3 (q/q_f)**(-2H-1)``.
+
+    Zero outside ``q_i <= |q| <= q_f``.  ``c0`` is the dimensionless
+    strength (it drops out of synthesized profiles, which are rescaled).
+    """
+    hurst = _v.real("hurst", hurst, low=0.0, high=1.0)
+    q_i = _v.real("q_i", q_i, low=0.0, low_open=True)
+    q_f = _v.real("q_f", q_f, low=q_i, low_open=True)
+    c0 = _v.real("c0", c0, low=0.0)
+    q = np.abs(np.asarray(q, dtype=np.float64))
+    inside = (q >= q_i) & (q <= q_f)
+    with np.errstate(divide="ignore"):
+        c = c0 * q_f**-3 * (np.where(inside, q, q_f) / q_f) ** (-2.0 * hurst - 1.0)
+    return np.where(inside, c, 0.0)
+
+
+def _ratio_integral(exponent, x):
+    """(x**exponent - 1)/exponent, with its limit ln(x) at exponent = 0."""
+    if exponent == 0.0:
+        return np.log(x)
+    return np.expm1(exponent * np.log(x)) / exponent
+
+
+def rms_height_continuum(c0, hurst, q_i, q_f) -> float:
+    """Continuum RMS height of eq 3 (first line), in metres.
+
+    ``<h^2> = c0 q_f**-2 ((q_f/q_i)**(2H) - 1) / H`` (both signs of q; the
+    H = 0 limit is ``2 c0 q_f**-2 ln(q_f/q_i)``).
+    """
+    hurst = _v.real("hurst", hurst, low=0.0, high=1.0)
+    q_i = _v.real("q_i", q_i, low=0.0, low_open=True)
+    q_f = _v.real("q_f", q_f, low=q_i, low_open=True)
+    c0 = _v.real("c0", c0, low=0.0)
+    h2 = 2.0 * c0 * q_f**-2 * _ratio_integral(2.0 * hurst, q_f / q_i)
+    return float(np.sqrt(h2))
+
+
+def rms_slope_continuum(c0, hurst, q_i, q_f) -> float:
+    """Continuum RMS slope of eq 3 (second line), dimensionless.
+
+    ``<(grad h)^2> = c0 (1 - (q_i/q_f)**(2-2H)) / (1 - H)`` (the H = 1 limit
+    is ``2 c0 ln(q_f/q_i)``).  Not the discrete eq 14 slope.
+    """
+    hurst = _v.real("hurst", hurst, low=0.0, high=1.0)
+    q_i = _v.real("q_i", q_i, low=0.0, low_open=True)
+    q_f = _v.real("q_f", q_f, low=q_i, low_open=True)
+    c0 = _v.real("c0", c0, low=0.0)
+    # (1 - r**(2-2H))/(1-H) with r = q_i/q_f equals r**(2-2H) times
+    # ((1/r)**(2-2H) - 1)/(1-H); written through _ratio_integral for the
+    # H = 1 limit.
+    g2 = 2.0 * c0 * (q_i / q_f) ** (2.0 - 2.0 * hurst) * _ratio_integral(
+        2.0 - 2.0 * hurst, q_f / q_i
+    )
+    return float(np.sqrt(g2))
+
+
+def rms_slope_from_height(rms_height, hurst, q_i, q_f) -> float:
+    """Continuum RMS slope of eq 4 for RMS height h (c0 eliminated).
+
+    ``<(grad h)^2> = q_f^2 h^2 H/(1-H) (1 - (q_i/q_f)**(2-2H)) / ((q_f/q_i)**(2H) - 1)``
+    with the H -> 0 and H -> 1 limits taken analytically (both finite).
+    Not the discrete eq 14 slope.
+    """
+    rms_height = _v.real("rms_height", rms_height, low=0.0)
+    hurst = _v.real("hurst", hurst, low=0.0, high=1.0)
+    q_i = _v.real("q_i", q_i, low=0.0, low_open=True)
+    q_f = _v.real("q_f", q_f, low=q_i, low_open=True)
+    r = q_f / q_i
+    num = r ** (-(2.0 - 2.0 * hurst)) * _ratio_integral(2.0 - 2.0 * hurst, r)
+    den = _ratio_integral(2.0 * hurst, r)
+    return float(q_f * rms_height * np.sqrt(num / den))
+
+
+def rms_slope_scale_separated(rms_height, hurst, q_i, q_f) -> float:
+    """Continuum RMS slope of eq 5 (q_f/q_i >> 1), dimensionless.
+
+    ``sqrt(q_f^2 h^2 H/(1-H) (q_i/q_f)**(2H))``: 0 at H = 0 and ``inf`` at
+    H = 1, where the approximation breaks down (use
+    :func:`rms_slope_from_height` there).
+    """
+    rms_height = _v.real("rms_height", rms_height, low=0.0)
+    hurst = _v.real("hurst", hurst, low=0.0, high=1.0)
+    q_i = _v.real("q_i", q_i, low=0.0, low_open=True)
+    q_f = _v.real("q_f", q_f, low=q_i, low_open=True)
+    if hurst == 1.0:
+        return float("inf")
+    return float(q_f * rms_height * np.sqrt(hurst / (1.0 - hurst)) * (q_i / q_f) ** hurst)
+
+
+def rms_slope_eq55(n, length, rms_height, hurst) -> float:
+    """The paper's eq 55: continuum RMS slope "by construction", dimensionless.
+
+    ``pi h/dx (2 dx/L)**H sqrt(H/(1-H))``, i.e. eq 5 at the cutoffs of eq 8.
+    Returns ``inf`` at H = 1 (the scale-separation approximation diverges)
+    and 0 at H = 0.  This is NOT the discrete eq 14 slope used to normalise
+    mu (:func:`rms_slope_exact`); at the paper's values with H = 0.7 it is
+    0.00502 against 0.00330.
+    """
+    n, length, rms_height, hurst = _check_surface_args(n, length, rms_height, hurst)
+    q_i, q_f = cutoffs(n, length)
+    return rms_slope_scale_separated(rms_height, hurst, q_i, q_f)
