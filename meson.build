@@ -23,6 +23,9 @@ fortran_args = [
   # pkg-config drops -I/usr/include (a system path), but gfortran needs it
   # to find the `include 'fftw3.f03'` file, so it is passed explicitly.
   '-I' + fftw.get_variable(pkgconfig: 'includedir'),
+  # Fortran never reads errno; without this flag gfortran will not call
+  # glibc's vectorised cos/sin/exp/log (libmvec) in loops.
+  '-fno-math-errno',
   # No -ffast-math: NaN (no contact) and exact IEEE comparisons are part
   # of the results, and tests compare with NumPy to 1e-12.
 ]
@@ -30,7 +33,10 @@ if get_option('native_arch')
   # The lane loops of the chain kernel vectorise to the widest SIMD the
   # CPU has (AVX-512 on the development and CI machines).  Off for
   # portable builds: meson setup -Dnative_arch=false.
-  fortran_args += fc.get_supported_arguments('-march=native')
+  # gcc caps vectors at 256 bits by default on AVX-512 parts; the lane
+  # loops are long enough for full 512-bit vectors to pay.
+  fortran_args += fc.get_supported_arguments(
+    '-march=native', '-mprefer-vector-width=512')
 endif
 
 subdir('fortran')

@@ -90,7 +90,7 @@ contains
         real(dp), intent(in) :: phases(n / 2, nr)
         real(dp), intent(out) :: z(n, nr)
         integer, intent(out) :: status
-        real(dp) :: amp(n / 2), zmean, zrms
+        real(dp) :: amp(n / 2), re(n / 2), im(n / 2), zmean, zrms
         integer :: k, r, m
 
         z = 0.0_dp
@@ -109,11 +109,17 @@ contains
         end do
 
         do r = 1, nr
-            spec(1) = (0.0_dp, 0.0_dp)
+            ! Separate cos and sin loops: each vectorises to glibc's SIMD
+            ! libmvec (with -fno-math-errno), which a fused sincos does not;
+            ! the trigonometry is most of the cost of a realization.
             do k = 1, m
-                spec(k + 1) = amp(k) * cmplx(cos(phases(k, r)), &
-                                             sin(phases(k, r)), c_double)
+                re(k) = amp(k) * cos(phases(k, r))
             end do
+            do k = 1, m
+                im(k) = amp(k) * sin(phases(k, r))
+            end do
+            spec(1) = (0.0_dp, 0.0_dp)
+            spec(2:m + 1) = cmplx(re, im, c_double)
             if (mod(n, 2) == 0) then
                 spec(m + 1) = cmplx(sign(amp(m), cos(phases(m, r))), &
                                     0.0_dp, c_double)

@@ -1,0 +1,31 @@
+# The two commands of README.md: `make reproduce` and `make test`
+# (`make bench` runs the benchmarks).  Each first installs whatever is
+# missing (tools/bootstrap.sh), then runs.
+PYTHON ?= python3
+VENV ?= .venv
+BIN := $(abspath $(VENV))/bin
+STAMP := $(VENV)/.pyfric-installed
+export PATH := $(BIN):$(PATH)
+# Figures land here; `make reproduce OUT=elsewhere` to change.
+OUT ?= out/figures
+
+.PHONY: setup reproduce test bench clean
+
+setup: $(STAMP)
+
+$(STAMP): pyproject.toml tools/bootstrap.sh
+	bash tools/bootstrap.sh $(PYTHON) $(VENV)
+	touch $@
+
+reproduce: $(STAMP)
+	pyfric reproduce --out $(OUT)
+
+test: $(STAMP)
+	python -m pytest -q tests reproduce --nbval --nbval-current-env \
+	    --nbval-sanitize-with reproduce/sanitize.cfg -p no:cacheprovider
+
+bench: $(STAMP)
+	python benchmarks/run.py
+
+clean:
+	rm -rf build $(VENV) out

@@ -1,0 +1,27 @@
+"""Run every benchmark in one process: `make bench`.
+
+Each section measures a kernel against a baseline in the same run and
+prints ratios; nothing here asserts a time.
+"""
+
+import importlib
+import os
+import platform
+import sys
+
+sys.path.insert(0, os.path.dirname(__file__))
+
+SECTIONS = ["bench_surface"]
+
+
+def main(argv):
+    wanted = argv[1:] or SECTIONS
+    print(f"pyfric benchmarks on {platform.processor() or platform.machine()}, "
+          f"{os.cpu_count()} cores, Python {platform.python_version()}")
+    for name in wanted:
+        print()
+        importlib.import_module(name).main()
+
+
+if __name__ == "__main__":
+    main(sys.argv)
