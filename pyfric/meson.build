@@ -46,6 +46,8 @@ py.install_sources(
     '__init__.py',
     '_validate.py',
     'surface.py',
+    'material.py',
+    'contact.py',
   ],
   subdir: 'pyfric',
 )

@@ -1,0 +1,193 @@
+!> Steady sliding of a chain of Kelvin elements over a rigid profile
+!> (paper eqs 10-23; MODEL.md section 3 is the specification).
+!>
+!> Conventions: z0(i) rigid profile, g = d - z0(i) the interference,
+!> w(i) >= 0 the elastomer's compression; material moves from site i+1 to
+!> site i in one step dt = dx/v0.  Per site, from the state w(i+1):
+!>   free step   wf = w(i+1) * exp(-dt/tau)                    (eq 18)
+!>   contact     g > wf:  w(i) = g,
+!>               f = k (g + (tau/dt)(g - w(i+1))), clipped at 0  (eq 13)
+!>   free        otherwise: w(i) = wf, f = 0.
+!>
+!> Periodic profiles reach the exact steady state in one pass: the site of
+!> largest g (smallest z0, first on ties) is in contact whenever g > 0
+!> there, because a free compression only decays; the sweep starts from it
+!> and visits every site once, ending on it.  Non-periodic profiles (single
+!> asperities) take undeformed material in at the right end.
+!>
+!> Batching: the rates tau/dt and exp(-dt/tau) depend on the velocity (and,
+!> with heating, on the site) but not on the indentation, so one sweep
+!> carries one velocity and a vector of indentations -- the "lanes".  The
+!> lane loop is innermost and branch-free so it vectorises; memory is
+!> O(n + lanes).
+!>
+!> Free relaxation with heating (MODEL.md section 4): each lane carries
+!> the decay factor of its last contact ("carried"), or relaxes with the
+!> ambient one ("ambient").  Without heating both are the isothermal model
+!> exactly, since every decay factor is then the same number.
+module pyfric_chain
+    use pyfric_kinds, only: dp
+    implicit none
+    private
+    public :: forward_slopes, deepest_site, sweep_order, rates_isothermal, &
+              sweep_lanes, sweep_profile, kelvin_step
+
+contains
+
+    !> Forward slopes (z0(i+1) - z0(i))/dx.  Periodic: z0(n+1) = z0(1);
+    !> otherwise the last site takes the backward difference.
+    pure subroutine forward_slopes(n, z0, dx, periodic, slope)
+        integer, intent(in) :: n
+        real(dp), intent(in) :: z0(n), dx
+        logical, intent(in) :: periodic
+        real(dp), intent(out) :: slope(n)
+
+        slope(1:n - 1) = (z0(2:n) - z0(1:n - 1)) / dx
+        if (periodic) then
+            slope(n) = (z0(1) - z0(n)) / dx
+        else
+            slope(n) = slope(n - 1)
+        end if
+    end subroutine forward_slopes
+
+    !> The site of smallest z0 (largest interference), first on ties.
+    pure integer function deepest_site(n, z0) result(i0)
+        integer, intent(in) :: n
+        real(dp), intent(in) :: z0(n)
+        i0 = minloc(z0, dim=1)
+    end function deepest_site
+
+    !> The order in which sites are visited.  Periodic: i0-1, i0-2, ..., 1,
+    !> n, ..., i0 (i0 the deepest site, whose state starts the sweep);
+    !> otherwise n, n-1, ..., 1 (material enters at the right end).
+    pure subroutine sweep_order(n, z0, periodic, order)
+        integer, intent(in) :: n
+        real(dp), intent(in) :: z0(n)
+        logical, intent(in) :: periodic
+        integer, intent(out) :: order(n)
+        integer :: i, i0
+
+        i0 = n + 1
+        if (periodic) i0 = deepest_site(n, z0)
+        order(1:i0 - 1) = [(i, i = i0 - 1, 1, -1)]
+        order(i0:n) = [(i, i = n, i0, -1)]
+    end subroutine sweep_order
+
+    !> tau/dt and exp(-dt/tau) for viscosity eta at speed v (v = 0: both 0,
+    !> the elastic limit).
+    elemental subroutine rates_isothermal(v, dx, shear_modulus, eta, &
+                                          ratio, decay)
+        real(dp), intent(in) :: v, dx, shear_modulus, eta
+        real(dp), intent(out) :: ratio, decay
+
+        ratio = eta * v / (shear_modulus * dx)
+        if (ratio > 0.0_dp) then
+            decay = exp(-1.0_dp / ratio)
+        else
+            decay = 0.0_dp
+        end if
+    end subroutine rates_isothermal
+
+    !> One site of one lane (eqs 13, 18).  ec is the lane's decay factor for
+    !> the free step; with `carried` a contact replaces it by the site's.
+    elemental subroutine kelvin_step(g, ratio, decay, kspring, carried, &
+                                     w, ec, f, contact)
+        real(dp), intent(in) :: g, ratio, decay, kspring
+        logical, intent(in) :: carried
+        real(dp), intent(inout) :: w, ec
+        real(dp), intent(out) :: f
+        logical, intent(out) :: contact
+        real(dp) :: wf
+
+        wf = w * ec
+        contact = g > wf
+        f = merge(max(kspring * (g + ratio * (g - w)), 0.0_dp), 0.0_dp, contact)
+        w = merge(g, wf, contact)
+        if (carried) ec = merge(decay, ec, contact)
+    end subroutine kelvin_step
+
+    !> Steady state for one velocity and nd indentations (lanes).
+    !>
+    !> ratio(i), decay(i), xi(i): tau/dt, exp(-dt/tau) and the dimensionless
+    !> temperature rise at site i when it is in contact; decay0 is the
+    !> decay factor of material that has not touched (ambient viscosity).
+    !> Outputs per lane: fn = sum f, fxs = sum f*slope (signed), nc = number
+    !> of contact sites, s2 = sum of slope**2 over contact sites, xisum and
+    !> ximax = sum and max of xi over contact sites.
+    pure subroutine sweep_lanes(n, z0, slope, periodic, nd, d, kspring, &
+                                ratio, decay, xi, decay0, carried, &
+                                fn, fxs, nc, s2, xisum, ximax)
+        integer, intent(in) :: n, nd
+        real(dp), intent(in) :: z0(n), slope(n), d(nd), kspring
+        real(dp), intent(in) :: ratio(n), decay(n), xi(n), decay0
+        logical, intent(in) :: periodic, carried
+        real(dp), intent(out) :: fn(nd), fxs(nd), nc(nd), s2(nd)
+        real(dp), intent(out) :: xisum(nd), ximax(nd)
+        real(dp) :: w(nd), ec(nd), f, c
+        logical :: contact
+        integer :: order(n), step, i, i0, l
+
+        fn = 0.0_dp
+        fxs = 0.0_dp
+        nc = 0.0_dp
+        s2 = 0.0_dp
+        xisum = 0.0_dp
+        ximax = 0.0_dp
+        ! Starting state: periodic -- the deepest site, in contact wherever
+        ! its interference is positive; otherwise undeformed material.
+        w = 0.0_dp
+        ec = decay0
+        call sweep_order(n, z0, periodic, order)
+        if (periodic) then
+            i0 = order(n)
+            w = max(d - z0(i0), 0.0_dp)
+            if (carried) ec = merge(decay(i0), decay0, d - z0(i0) > 0.0_dp)
+        end if
+        do step = 1, n
+            i = order(step)
+            do l = 1, nd
+                call kelvin_step(d(l) - z0(i), ratio(i), decay(i), kspring, &
+                                 carried, w(l), ec(l), f, contact)
+                c = merge(1.0_dp, 0.0_dp, contact)
+                fn(l) = fn(l) + f
+                fxs(l) = fxs(l) + f * slope(i)
+                nc(l) = nc(l) + c
+                s2(l) = s2(l) + c * slope(i)**2
+                xisum(l) = xisum(l) + c * xi(i)
+                ximax(l) = max(ximax(l), c * xi(i))
+            end do
+        end do
+    end subroutine sweep_lanes
+
+    !> One case (indentation d), keeping the state of every site: the
+    !> deformed surface u(i) = d - w(i) relative to the rigid reference,
+    !> reported as w(i), the force f(i) and the contact flag (1 or 0).
+    pure subroutine sweep_profile(n, z0, periodic, d, kspring, ratio, decay, &
+                                  decay0, carried, w, f, contact)
+        integer, intent(in) :: n
+        real(dp), intent(in) :: z0(n), d, kspring, ratio(n), decay(n), decay0
+        logical, intent(in) :: periodic, carried
+        real(dp), intent(out) :: w(n), f(n)
+        integer, intent(out) :: contact(n)
+        real(dp) :: wl, ec
+        logical :: c
+        integer :: order(n), step, i, i0
+
+        wl = 0.0_dp
+        ec = decay0
+        call sweep_order(n, z0, periodic, order)
+        if (periodic) then
+            i0 = order(n)
+            wl = max(d - z0(i0), 0.0_dp)
+            if (carried .and. d - z0(i0) > 0.0_dp) ec = decay(i0)
+        end if
+        do step = 1, n
+            i = order(step)
+            call kelvin_step(d - z0(i), ratio(i), decay(i), kspring, carried, &
+                             wl, ec, f(i), c)
+            w(i) = wl
+            contact(i) = merge(1, 0, c)
+        end do
+    end subroutine sweep_profile
+
+end module pyfric_chain
