@@ -10,15 +10,32 @@ Modules
 surface
     Self-affine random profiles (eqs 2-9) and their RMS slopes (eqs 3-5,
     14, 55).
+material
+    :class:`Material`, the Kelvin elastomer and its dimensionless groups.
+contact
+    The exact steady state of the chain on a profile (eqs 10-23).
+cone
+    The conical indenter, analytic (eqs 39-46) and simulated.
+estimates
+    The paper's closed-form estimates for rough surfaces (eqs 59-64).
 """
 
 from importlib.metadata import PackageNotFoundError, version as _version
 
-from . import surface
+from . import cone, contact, estimates, surface
+from .material import PAPER_MATERIAL, Material
 
 try:
     __version__ = _version("pyfric")
 except PackageNotFoundError:  # running from a source tree without install
     __version__ = "0.0.0+unknown"
 
-__all__ = ["surface", "__version__"]
+__all__ = [
+    "Material",
+    "PAPER_MATERIAL",
+    "cone",
+    "contact",
+    "estimates",
+    "surface",
+    "__version__",
+]

@@ -41,6 +41,17 @@ py.extension_module(
   subdir: 'pyfric',
 )
 
+build_info = configure_file(
+  input: '_build_info.py.in',
+  output: '_build_info.py',
+  configuration: {
+    'FC': fc.get_id() + ' ' + fc.version(),
+    'FFLAGS': ' '.join(['-O3'] + fortran_args),
+    'FFTW': fftw.version(),
+  },
+)
+py.install_sources(build_info, subdir: 'pyfric')
+
 py.install_sources(
   [
     '__init__.py',
@@ -48,6 +59,11 @@ py.install_sources(
     'surface.py',
     'material.py',
     'contact.py',
+    'cone.py',
+    'estimates.py',
+    'cli.py',
+    'info.py',
+    'reproduction.py',
   ],
   subdir: 'pyfric',
 )

@@ -24,3 +24,43 @@ def synthesize_numpy(n, rms_height, hurst, theta):
     z -= z.mean(axis=-1, keepdims=True)
     rms = np.sqrt(np.mean(z**2, axis=-1, keepdims=True))
     return z * (rms_height / rms)
+
+
+def chain_three_pass(z0, dx, d, v, shear_modulus, viscosity, start=0, passes=3):
+    """Kelvin chain swept ``passes`` times around the ring from ``start`` with w = 0.
+
+    Independent of the one-pass argument: it starts from an arbitrary site
+    with undeformed material and lets the transient wash out.  Returns the
+    totals (F_N, signed sum f*slope, N_cont, sum slope^2 over contact) of
+    the last pass and the per-site w, f of that pass.  MODEL.md section 3.
+    """
+    n = len(z0)
+    k = 4.0 * shear_modulus * dx
+    if v > 0:
+        ratio = viscosity * v / (shear_modulus * dx)  # tau / dt
+        decay = np.exp(-1.0 / ratio) if ratio > 0 else 0.0
+    else:
+        ratio, decay = 0.0, 0.0
+    slope = (np.roll(z0, -1) - z0) / dx
+    w_state = 0.0
+    w = np.zeros(n)
+    f = np.zeros(n)
+    for p in range(passes):
+        fn = fx = nc = s2 = 0.0
+        for step in range(n):
+            i = (start - 1 - step) % n
+            g = d - z0[i]
+            wf = w_state * decay
+            if g > wf:
+                fi = max(k * (g + ratio * (g - w_state)), 0.0)
+                w_state = g
+                nc += 1
+                s2 += slope[i] ** 2
+            else:
+                fi = 0.0
+                w_state = wf
+            w[i] = w_state
+            f[i] = fi
+            fn += fi
+            fx += fi * slope[i]
+    return dict(fn=fn, fxs=fx, nc=nc, s2=s2, w=w, f=f)

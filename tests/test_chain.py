@@ -1,0 +1,210 @@
+"""The isothermal Kelvin-chain steady state (issue 3, MODEL.md section 3)."""
+
+import numpy as np
+import pytest
+
+from pyfric import Material, cone, contact, estimates, surface
+from reference import chain_three_pass
+
+MAT = Material(shear_modulus=10e6, viscosity=1e4)
+H, L, N = 0.5e-6, 0.01, 5000
+DX = L / N
+
+
+@pytest.fixture(scope="module")
+def rough():
+    return surface.self_affine(N, L, H, 0.7, realizations=8, seed=2024)
+
+
+@pytest.mark.parametrize("start", [0, 1234, 4999])
+def test_one_pass_equals_three_passes_from_rest(rough, start):
+    z0 = rough[0][:1500]  # a shorter ring keeps the Python loop quick
+    dx = DX
+    d_grid = np.array([0.0, 0.2e-6, 0.8e-6, 2e-6])
+    v_grid = np.array([0.0, 1e-4, 3e-3, 0.1, 5.0])
+    res = contact.steady_state(z0, dx, d_grid, v_grid, MAT)
+    for a, d in enumerate(d_grid):
+        for b, v in enumerate(v_grid):
+            ref = chain_three_pass(z0, dx, d, v, MAT.shear_modulus, MAT.viscosity,
+                                   start=start % len(z0))
+            scale = max(ref["fn"], 1e-300)
+            assert res.normal_force[a, b] == pytest.approx(ref["fn"], rel=1e-12, abs=1e-12 * scale)
+            assert res.tangential_force[a, b] == pytest.approx(abs(ref["fxs"]), rel=1e-12,
+                                                               abs=1e-12 * scale * 1e-2)
+            assert res.contact_count[a, b] == ref["nc"]
+    # the profile mode is the same steady state, site by site
+    p = contact.steady_profile(z0, dx, 0.2e-6, 3e-3, MAT)
+    ref = chain_three_pass(z0, dx, 0.2e-6, 3e-3, MAT.shear_modulus, MAT.viscosity, start=start % len(z0))
+    np.testing.assert_allclose(-p.elastomer, ref["w"], rtol=1e-12, atol=1e-12 * 0.2e-6)
+    np.testing.assert_allclose(p.force, ref["f"], rtol=1e-12, atol=1e-12 * ref["f"].max())
+    assert p.contact.sum() == ref["nc"]
+
+
+@pytest.mark.parametrize("vc", [0.1, 0.2, 0.5, 0.8, 0.95, 1.0, 1.5, 3.0])
+def test_cone_reproduces_eq46(vc):
+    # 20001 sites across +-1.05 a1 (see pyfric.cone.simulate)
+    sim = cone.simulate(vc, MAT, slope=0.1, indentation=1e-6, n_sites=20_001)
+    assert sim == pytest.approx(cone.mu_over_c(vc), rel=5e-3)
+
+
+def test_cone_forces_eqs41_44():
+    c, d = 0.1, 1e-6
+    z0, dx = cone.profile(c, d, 40_001)
+    vc = np.array([0.3, 2.0])
+    v0 = vc * MAT.shear_modulus * d / (c * MAT.viscosity)
+    res = contact.steady_state(z0, dx, d, v0, MAT, periodic=False)
+    np.testing.assert_allclose(res.normal_force[0], cone.normal_force(vc, MAT.shear_modulus, d, c), rtol=2e-3)
+    np.testing.assert_allclose(res.tangential_force[0], cone.tangential_force(vc, MAT.shear_modulus, d, c), rtol=2e-3)
+
+
+def test_energy_balance_converges_first_order():
+    """F_x v0 = power dissipated in the dampers of all sites (discrete rates).
+
+    The discrete model differs from the continuum at the site where the
+    elastomer meets the rigid surface (w jumps within one step) and in the
+    discrete rate of a free exponential decay; both are first order in the
+    step, so the relative mismatch is bounded by
+    delta + 2 pi dx / lambda, delta = dt/tau = dx/(v0 tau), and halves
+    with dx.  A smooth profile (one sine of wavelength lambda) isolates
+    that from the changing roughness of a refined self-affine profile.
+    """
+    lam, amp, d = 1e-3, 1e-6, 0.5e-6
+    tau = MAT.relaxation_time
+    errors = {}
+    for v in (1e-3, 1e-2, 1e-1, 1.0):
+        for n in (1000, 4000, 16000):
+            dx = lam / n
+            z0 = amp * np.cos(2 * np.pi * np.arange(n) * dx / lam)
+            res = contact.steady_state(z0, dx, d, v, MAT)
+            prof = contact.steady_profile(z0, dx, d, v, MAT)
+            w = -prof.elastomer
+            rate = (w - np.roll(w, -1)) * v / dx
+            dissipated = np.sum(4 * MAT.viscosity * dx * rate**2)
+            err = res.tangential_force[0, 0] * v / dissipated - 1
+            bound = dx / (v * tau) + 2 * np.pi * dx / lam
+            assert abs(err) < bound, (v, n, err, bound)
+            errors[v, n] = err
+    # first order: 4x finer -> 4x smaller, where delta dominates
+    for v in (1e-3, 1e-2):
+        assert errors[v, 1000] / errors[v, 4000] == pytest.approx(4, rel=0.1)
+        assert errors[v, 4000] / errors[v, 16000] == pytest.approx(4, rel=0.1)
+
+
+def test_scale_invariance(rough):
+    z0 = rough[1]
+    gradz = surface.rms_slope_exact(N, L, H, 0.7)
+    dbar = np.array([0.005, 0.3, 3.0, 30.0])
+    v_h = np.logspace(-2, 3, 7)
+    base = contact.steady_state_dimensionless(z0, DX, dbar, v_h, MAT, rms_height=H, rms_slope=gradz)
+    for sg, se, sh, sl in [(3.0, 1.0, 1.0, 1.0), (1.0, 0.1, 1.0, 1.0), (1.0, 1.0, 4.0, 1.0),
+                           (1.0, 1.0, 1.0, 7.0), (2.0, 5.0, 0.5, 0.25)]:
+        mat = Material(MAT.shear_modulus * sg, MAT.viscosity * se)
+        # scaling h and L scales heights by sh and lengths by sl: the slope by sh/sl
+        z = z0 * sh
+        res = contact.steady_state_dimensionless(z, DX * sl, dbar, v_h, mat,
+                                                 rms_height=H * sh, rms_slope=gradz * sh / sl)
+        np.testing.assert_allclose(res.mu / (gradz * sh / sl), base.mu / gradz, rtol=1e-12, atol=0)
+
+
+def test_limits(rough):
+    gradz = surface.rms_slope_exact(N, L, H, 0.7)
+    # large dbar, small vH: full contact and eq 62.  In full contact the
+    # discrete chain gives exactly mu = (eta v0 + G dx/2) gradz_cont^2/(G d):
+    # the elastic sum -k sum z0_i (z0_{i+1} - z0_i)/dx is (k/2) sum (dz)^2/dx,
+    # not 0 -- the low-speed floor above eq 64 that the paper mentions.
+    for v_h in (1e-2, 1e-1, 1.0):
+        for z in rough:
+            r = contact.steady_state_dimensionless(z, DX, 50.0, v_h, MAT, rms_height=H,
+                                                   rms_slope=gradz)
+            assert r.contact_fraction[0, 0] == 1.0
+            v0, d, gc = r.velocity[0], r.indentation[0], r.contact_rms_slope[0, 0]
+            mu62 = estimates.eq62(MAT.viscosity, v0, MAT.shear_modulus, d, gc)
+            floor = DX * gc**2 / (2 * d)
+            assert r.mu[0, 0] == pytest.approx(mu62 + floor, rel=1e-9)
+            assert abs(r.mu[0, 0] / mu62 - 1) <= 1.01 * floor / mu62
+    assert floor / mu62 < 0.05  # at vH = 1, eq 62 alone is within 5 %
+    # dbar < 1 at high vH: the plateau mu/gradz near sqrt 2 (MODEL.md: 1.43 at H = 0.7)
+    v_h = np.logspace(0.5, 2.5, 9)
+    mus = np.array([contact.steady_state_dimensionless(z, DX, 0.05, v_h, MAT, rms_height=H,
+                                                       rms_slope=gradz).mu[0] for z in rough])
+    plateau = np.nanmean(mus, axis=0).max() / gradz
+    assert plateau == pytest.approx(1.43, abs=0.06)
+
+
+def test_no_contact_and_elastic_limit(rough):
+    z0 = rough[2]
+    below = -z0.min() * 0  # d = 0 still touches (mean line); go under the lowest point
+    res = contact.steady_state(z0 - z0.min() + 1e-9, DX, [0.0], [0.0, 1e-3], MAT)
+    assert np.all(np.isnan(res.mu)) and np.all(res.contact_count == 0)
+    assert np.all(res.normal_force == 0) and np.all(np.isnan(res.contact_rms_slope))
+    # v0 = 0: f = k g on every site with g > 0, no friction beyond the elastic sum
+    d = 0.3e-6
+    res = contact.steady_state(z0, DX, d, 0.0, MAT)
+    g = d - z0
+    k = 4 * MAT.shear_modulus * DX
+    assert res.normal_force[0, 0] == pytest.approx(k * g[g > 0].sum(), rel=1e-12)
+    assert res.contact_count[0, 0] == np.count_nonzero(g > 0)
+    del below
+
+
+def test_grid_shapes_and_batch_independence(rough):
+    z0 = rough[3]
+    d = np.linspace(0, 2e-6, 5)
+    v = np.logspace(-5, 1, 6)
+    full = contact.steady_state(z0, DX, d, v, MAT)
+    assert full.mu.shape == (5, 6)
+    for a in range(5):
+        for b in range(6):
+            one = contact.steady_state(z0, DX, d[a], v[b], MAT)
+            assert one.mu.shape == (1, 1)
+            assert one.normal_force[0, 0] == full.normal_force[a, b]
+            assert one.tangential_force[0, 0] == full.tangential_force[a, b]
+
+
+def test_measured_profile_works():
+    # any array is a profile: a line scan with an offset and a trend
+    x = np.linspace(0, 1e-3, 777)
+    z0 = 1e-6 * np.sin(2 * np.pi * x / 2e-4) + 3e-7 * np.sin(2 * np.pi * x / 3.3e-5) + 5e-6
+    res = contact.steady_state(z0, x[1] - x[0], 5e-6, [1e-4, 1e-2], MAT)
+    assert np.all(np.isfinite(res.mu)) and np.all(res.mu > 0)
+
+
+@pytest.mark.parametrize(
+    "kwargs,name",
+    [
+        (dict(profile=np.array([0.0, np.nan, 1.0, 2.0])), "profile"),
+        (dict(profile=np.array([0.0, np.inf, 1.0, 2.0])), "profile"),
+        (dict(profile=np.zeros(2)), "profile"),
+        (dict(profile=np.zeros((3, 3))), "profile"),
+        (dict(dx=0.0), "dx"),
+        (dict(dx=-1.0), "dx"),
+        (dict(dx=np.nan), "dx"),
+        (dict(indentation=-1e-9), "indentation"),
+        (dict(indentation=np.nan), "indentation"),
+        (dict(indentation=[[0.0, 1.0]]), "indentation"),
+        (dict(velocity=-1.0), "velocity"),
+        (dict(velocity=[1.0, np.nan]), "velocity"),
+        (dict(material="rubber"), "material"),
+        (dict(heating="hot"), "heating"),
+    ],
+)
+def test_bad_input(kwargs, name, monkeypatch):
+    def boom(**kw):
+        raise AssertionError("kernel reached with invalid input")
+
+    monkeypatch.setattr(contact, "_chain_grid", boom)
+    args = dict(profile=np.linspace(0, 1e-6, 10), dx=1e-6, indentation=1e-7, velocity=1e-3,
+                material=MAT)
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=name):
+        contact.steady_state(args.pop("profile"), args.pop("dx"), args.pop("indentation"),
+                             args.pop("velocity"), args.pop("material"), **args)
+
+
+def test_material_validation():
+    with pytest.raises(ValueError, match="shear_modulus"):
+        Material(0.0, 1e4)
+    with pytest.raises(ValueError, match="viscosity"):
+        Material(1e6, -1.0)
+    with pytest.raises(ValueError, match="viscosity"):
+        Material(1e6, np.nan)
