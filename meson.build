@@ -26,6 +26,10 @@ fortran_args = [
   # Fortran never reads errno; without this flag gfortran will not call
   # glibc's vectorised cos/sin/exp/log (libmvec) in loops.
   '-fno-math-errno',
+  # Position-independent code (needed for the extension) otherwise keeps
+  # gcc from inlining public module procedures such as kelvin_step into
+  # the lane loop (they could be interposed at load time): 4.5x slower.
+  '-fno-semantic-interposition',
   # No -ffast-math: NaN (no contact) and exact IEEE comparisons are part
   # of the results, and tests compare with NumPy to 1e-12.
 ]

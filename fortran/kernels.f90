@@ -67,7 +67,7 @@ subroutine chain_grid(n, z0, dx, periodic, nd, d, nv, v, shear_modulus, &
         ratio = r
         decay = e
         call sweep_lanes(n, z0, slope, per, nd, d, 4.0d0 * shear_modulus * dx, &
-                         ratio, decay, xi, e, .true., fn(:, j), fxs(:, j), &
+                         ratio, decay, xi, e, fn(:, j), fxs(:, j), &
                          ncd, s2(:, j), xisum, ximax)
         nc(:, j) = nint(ncd)
     end do
@@ -102,5 +102,5 @@ subroutine chain_profile(n, z0, dx, periodic, d, v, shear_modulus, viscosity, &
     ratio = r
     decay = e
     call sweep_profile(n, z0, periodic /= 0, d, 4.0d0 * shear_modulus * dx, &
-                       ratio, decay, e, .true., w, f, contact)
+                       ratio, decay, e, w, f, contact)
 end subroutine chain_profile

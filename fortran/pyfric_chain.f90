@@ -22,13 +22,21 @@
 !> O(n + lanes).
 !>
 !> Free relaxation with heating (MODEL.md section 4): each lane carries
-!> the decay factor of its last contact ("carried"), or relaxes with the
-!> ambient one ("ambient").  Without heating both are the isothermal model
-!> exactly, since every decay factor is then the same number.
+!> the decay factor it took at its last contact, decay(i) of that site.
+!> The caller decides what that is: the site's own heated value
+!> ("carried") or the ambient one for every site ("ambient").  Without
+!> heating both are the isothermal model exactly, since every decay factor
+!> is then the same number.  No mode flag reaches the lane loop, which
+!> keeps it branch-free.
 module pyfric_chain
     use pyfric_kinds, only: dp
     implicit none
     private
+    ! Below these a compression (m) is zero and a decay factor is complete
+    ! relaxation; chosen so that W_FLUSH * DECAY_MIN stays a normal number.
+    real(dp), parameter :: W_FLUSH = 1.0e-200_dp
+    real(dp), parameter :: DECAY_MIN = 1.0e-100_dp
+
     public :: forward_slopes, deepest_site, sweep_order, rates_isothermal, &
               sweep_lanes, sweep_profile, kelvin_step
 
@@ -81,50 +89,59 @@ contains
         real(dp), intent(out) :: ratio, decay
 
         ratio = eta * v / (shear_modulus * dx)
-        if (ratio > 0.0_dp) then
-            decay = exp(-1.0_dp / ratio)
-        else
-            decay = 0.0_dp
-        end if
+        decay = 0.0_dp
+        ! dt/tau > 230: relaxation is complete within one step.
+        if (ratio > 1.0_dp / 230.0_dp) decay = exp(-1.0_dp / ratio)
+        if (decay < DECAY_MIN) decay = 0.0_dp
     end subroutine rates_isothermal
 
     !> One site of one lane (eqs 13, 18).  ec is the lane's decay factor for
-    !> the free step; with `carried` a contact replaces it by the site's.
-    elemental subroutine kelvin_step(g, ratio, decay, kspring, carried, &
-                                     w, ec, f, contact)
+    !> the free step; a contact replaces it by `decay`, the site's.
+    !> c is 1 in contact, 0 free.
+    !>
+    !> The selections are written as blends c*a + (1-c)*b rather than with
+    !> MERGE: gfortran 12 turns several MERGEs on one mask into control flow
+    !> that stops the lane loop from vectorising.  For c in {0, 1} and finite
+    !> operands the blend is exact (1*a + 0*b = a to the last bit).
+    elemental subroutine kelvin_step(g, ratio, decay, kspring, w, ec, f, c)
         real(dp), intent(in) :: g, ratio, decay, kspring
-        logical, intent(in) :: carried
         real(dp), intent(inout) :: w, ec
-        real(dp), intent(out) :: f
-        logical, intent(out) :: contact
+        real(dp), intent(out) :: f, c
         real(dp) :: wf
 
         wf = w * ec
-        contact = g > wf
-        f = merge(max(kspring * (g + ratio * (g - w)), 0.0_dp), 0.0_dp, contact)
-        w = merge(g, wf, contact)
-        if (carried) ec = merge(decay, ec, contact)
+        ! Flush compressions below W_FLUSH to zero.  With decay factors
+        ! either 0 or >= DECAY_MIN (see rates_isothermal) the product of a
+        ! kept compression and a decay factor is >= 1e-300, so no operation
+        ! ever makes a subnormal number -- each of which costs ~100 cycles
+        ! on x86 and made the kernel 10x slower.  No interference is within
+        ! 1e-200 m of zero, so no contact decision changes.
+        wf = wf * merge(1.0_dp, 0.0_dp, wf >= W_FLUSH)
+        c = merge(1.0_dp, 0.0_dp, g > wf)
+        f = c * max(kspring * (g + ratio * (g - w)), 0.0_dp)
+        w = c * g + (1.0_dp - c) * wf
+        ec = c * decay + (1.0_dp - c) * ec
     end subroutine kelvin_step
 
     !> Steady state for one velocity and nd indentations (lanes).
     !>
-    !> ratio(i), decay(i), xi(i): tau/dt, exp(-dt/tau) and the dimensionless
-    !> temperature rise at site i when it is in contact; decay0 is the
-    !> decay factor of material that has not touched (ambient viscosity).
+    !> ratio(i), xi(i): tau/dt and the dimensionless temperature rise at
+    !> site i when it is in contact; decay(i): the decay factor a lane takes
+    !> from a contact at site i; decay0: that of material that has not
+    !> touched (ambient viscosity).
     !> Outputs per lane: fn = sum f, fxs = sum f*slope (signed), nc = number
     !> of contact sites, s2 = sum of slope**2 over contact sites, xisum and
     !> ximax = sum and max of xi over contact sites.
     pure subroutine sweep_lanes(n, z0, slope, periodic, nd, d, kspring, &
-                                ratio, decay, xi, decay0, carried, &
+                                ratio, decay, xi, decay0, &
                                 fn, fxs, nc, s2, xisum, ximax)
         integer, intent(in) :: n, nd
         real(dp), intent(in) :: z0(n), slope(n), d(nd), kspring
         real(dp), intent(in) :: ratio(n), decay(n), xi(n), decay0
-        logical, intent(in) :: periodic, carried
+        logical, intent(in) :: periodic
         real(dp), intent(out) :: fn(nd), fxs(nd), nc(nd), s2(nd)
         real(dp), intent(out) :: xisum(nd), ximax(nd)
         real(dp) :: w(nd), ec(nd), f, c
-        logical :: contact
         integer :: order(n), step, i, i0, l
 
         fn = 0.0_dp
@@ -141,14 +158,13 @@ contains
         if (periodic) then
             i0 = order(n)
             w = max(d - z0(i0), 0.0_dp)
-            if (carried) ec = merge(decay(i0), decay0, d - z0(i0) > 0.0_dp)
+            ec = merge(decay(i0), decay0, d - z0(i0) > 0.0_dp)
         end if
         do step = 1, n
             i = order(step)
             do l = 1, nd
                 call kelvin_step(d(l) - z0(i), ratio(i), decay(i), kspring, &
-                                 carried, w(l), ec(l), f, contact)
-                c = merge(1.0_dp, 0.0_dp, contact)
+                                 w(l), ec(l), f, c)
                 fn(l) = fn(l) + f
                 fxs(l) = fxs(l) + f * slope(i)
                 nc(l) = nc(l) + c
@@ -163,14 +179,13 @@ contains
     !> deformed surface u(i) = d - w(i) relative to the rigid reference,
     !> reported as w(i), the force f(i) and the contact flag (1 or 0).
     pure subroutine sweep_profile(n, z0, periodic, d, kspring, ratio, decay, &
-                                  decay0, carried, w, f, contact)
+                                  decay0, w, f, contact)
         integer, intent(in) :: n
         real(dp), intent(in) :: z0(n), d, kspring, ratio(n), decay(n), decay0
-        logical, intent(in) :: periodic, carried
+        logical, intent(in) :: periodic
         real(dp), intent(out) :: w(n), f(n)
         integer, intent(out) :: contact(n)
-        real(dp) :: wl, ec
-        logical :: c
+        real(dp) :: wl, ec, c
         integer :: order(n), step, i, i0
 
         wl = 0.0_dp
@@ -179,14 +194,14 @@ contains
         if (periodic) then
             i0 = order(n)
             wl = max(d - z0(i0), 0.0_dp)
-            if (carried .and. d - z0(i0) > 0.0_dp) ec = decay(i0)
+            if (d - z0(i0) > 0.0_dp) ec = decay(i0)
         end if
         do step = 1, n
             i = order(step)
-            call kelvin_step(d - z0(i), ratio(i), decay(i), kspring, carried, &
+            call kelvin_step(d - z0(i), ratio(i), decay(i), kspring, &
                              wl, ec, f(i), c)
             w(i) = wl
-            contact(i) = merge(1, 0, c)
+            contact(i) = nint(c)
         end do
     end subroutine sweep_profile
 

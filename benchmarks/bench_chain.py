@@ -1,0 +1,63 @@
+"""Kelvin chain: the lane-batched Fortran kernel against a scalar C loop.
+
+Both compute the one-pass steady state of a 32 x 64 (d x v) grid on an
+N = 5000 profile; the C baseline (chain_baseline.c, compiled here with the
+system C compiler at -O2) runs one case at a time.  Targets (issue 3):
+<= 0.5 ns per site update single-threaded, >= 6x faster than the baseline.
+"""
+
+import ctypes
+import os
+import subprocess
+import tempfile
+
+import numpy as np
+from _timing import best_time, row
+
+from pyfric import Material, contact, surface
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def _compile_baseline():
+    build = tempfile.mkdtemp(prefix="pyfric-bench-")
+    lib = os.path.join(build, "chain_baseline.so")
+    subprocess.run(["cc", "-O2", "-shared", "-fPIC", "-o", lib,
+                    os.path.join(HERE, "chain_baseline.c"), "-lm"], check=True)
+    dll = ctypes.CDLL(lib)
+    dbl = np.ctypeslib.ndpointer(np.float64, flags="C_CONTIGUOUS")
+    dll.chain_scalar.argtypes = [ctypes.c_int, dbl, dbl, ctypes.c_double, ctypes.c_int, dbl,
+                                 ctypes.c_int, dbl, ctypes.c_double, ctypes.c_double,
+                                 dbl, dbl, dbl]
+    return dll.chain_scalar
+
+
+def main():
+    n, nd, nv = 5000, 32, 64
+    mat = Material(10e6, 1e4)
+    length, h = 0.01, 0.5e-6
+    dx = length / n
+    z0 = surface.self_affine(n, length, h, 0.7, seed=7)[0]
+    d = np.geomspace(0.005, 50, nd) * h
+    v = np.geomspace(2e-6, 20.0, nv)
+    updates = n * nd * nv
+
+    t_f = best_time(lambda: contact.steady_state(z0, dx, d, v, mat), repeat=5)
+    baseline = _compile_baseline()
+    slope = (np.roll(z0, -1) - z0) / dx
+    fn, fxs, nc = (np.zeros(nd * nv) for _ in range(3))
+    call = lambda: baseline(n, z0, slope, dx, nd, d, nv, v, mat.shear_modulus,
+                            mat.viscosity, fn, fxs, nc)
+    t_c = best_time(call, repeat=3)
+    # the two compute the same thing
+    ref = contact.steady_state(z0, dx, d, v, mat)
+    assert np.allclose(fn.reshape(nv, nd).T, ref.normal_force, rtol=1e-9)
+
+    print(f"Kelvin chain, isothermal ({nd} x {nv} grid, N = {n}, single thread)")
+    row("Fortran lane kernel (target <= 0.5)", t_f / updates * 1e9, "ns/site update")
+    row("scalar C loop baseline, -O2", t_c / updates * 1e9, "ns/site update")
+    row("speed-up (target >= 6)", t_c / t_f, "x")
+
+
+if __name__ == "__main__":
+    main()
