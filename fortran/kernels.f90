@@ -23,3 +23,17 @@ subroutine surface_synthesize(n, m, nr, hurst, rms_height, phases, z, status)
     end if
     call synthesize(n, nr, hurst, rms_height, phases, z, status)
 end subroutine surface_synthesize
+
+subroutine thermal_solve(n, phi, xi, status)
+    ! xi = W0(phi), the root of xi = phi*exp(-xi) (paper eq 50), for n
+    ! values.  Pure arithmetic, so the GIL is released while it runs.
+    use pyfric_thermal, only: solve_consistency
+    implicit none
+    !f2py threadsafe
+    integer, intent(in) :: n
+    double precision, intent(in) :: phi(n)
+    double precision, intent(out) :: xi(n)
+    integer, intent(out) :: status
+
+    call solve_consistency(n, phi, xi, status)
+end subroutine thermal_solve

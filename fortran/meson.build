@@ -3,6 +3,7 @@
 kernel_sources = files(
   'pyfric_kinds.f90',
   'pyfric_surface.f90',
+  'pyfric_thermal.f90',
 )
 
 kernel_lib = static_library(
