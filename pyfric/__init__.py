@@ -10,15 +10,19 @@ Modules
 surface
     Self-affine random profiles (eqs 2-9) and their RMS slopes (eqs 3-5,
     14, 55).
+thermal
+    The temperature consistency equation xi = phi*exp(-xi) (Lambert W,
+    eqs 31, 50), the heated cone (eqs 46-54) and the thermal groups
+    alpha, l_t, chi, beta (eqs 25, 49, 65, 66).
 """
 
 from importlib.metadata import PackageNotFoundError, version as _version
 
-from . import surface
+from . import surface, thermal
 
 try:
     __version__ = _version("pyfric")
 except PackageNotFoundError:  # running from a source tree without install
     __version__ = "0.0.0+unknown"
 
-__all__ = ["surface", "__version__"]
+__all__ = ["surface", "thermal", "__version__"]

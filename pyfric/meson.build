@@ -46,6 +46,7 @@ py.install_sources(
     '__init__.py',
     '_validate.py',
     'surface.py',
+    'thermal.py',
   ],
   subdir: 'pyfric',
 )
