@@ -260,9 +260,11 @@ def vt(chi, vc):
 
 
 def _mu_over_c(v):
-    # eq 46 on a validated array; continuous at v = 1, where both are 1.
+    # eq 46 on a validated array: the rational branch at v = 1 is exactly
+    # (4 - 1)/(2 + 1) = 1, so clipping v at 1 gives both branches.
+    v = np.minimum(v, 1.0)
     v2 = v * v
-    return np.where(v < 1.0, (4.0 * v - v2) / (2.0 + v2), 1.0)
+    return (4.0 * v - v2) / (2.0 + v2)
 
 
 def mu_over_c_isothermal(vc):
