@@ -25,23 +25,30 @@ subroutine surface_synthesize(n, m, nr, hurst, rms_height, phases, z, status)
 end subroutine surface_synthesize
 
 !> Steady states of the Kelvin chain on one profile for a grid of
-!> indentations d(nd) x velocities v(nv) (MODEL.md section 3).
+!> indentations d(nd) x velocities v(nv) (MODEL.md sections 3 and 4).
 !> periodic: 1 periodic profile, 0 single asperity (material enters at the
-!> right end).  Outputs (nd, nv): normal force fn (N), signed tangential
-!> sum fxs = sum f*slope (N), contact count nc, sum of contact slope**2 s2.
+!> right end).  heat_coef = 2 alpha eta0 / lambda (s^2/m^2), 0 for no
+!> heating: phi = heat_coef v^2 s^2 at a site of forward slope s.
+!> ambient: 0 -- free relaxation keeps the viscosity of the last contact
+!> ("carried"), 1 -- free relaxation at eta0 ("ambient").
+!> Outputs (nd, nv): normal force fn (N), signed tangential sum
+!> fxs = sum f*slope (N), contact count nc, sum of contact slope**2 s2,
+!> sum and max over contact sites of xi = alpha dT (xisum, ximax).
 !> status: 0 ok, 1 bad sizes, 2 bad parameters.
 subroutine chain_grid(n, z0, dx, periodic, nd, d, nv, v, shear_modulus, &
-                      viscosity, fn, fxs, nc, s2, status)
-    use pyfric_chain, only: forward_slopes, rates_isothermal, sweep_lanes
+                      viscosity, heat_coef, ambient, fn, fxs, nc, s2, &
+                      xisum, ximax, status)
+    use pyfric_chain, only: forward_slopes, sweep_lanes, check_chain_args, site_rates
     implicit none
-    integer, intent(in) :: n, periodic, nd, nv
+    integer, intent(in) :: n, periodic, nd, nv, ambient
     double precision, intent(in) :: z0(n), dx, d(nd), v(nv)
-    double precision, intent(in) :: shear_modulus, viscosity
+    double precision, intent(in) :: shear_modulus, viscosity, heat_coef
     double precision, intent(out) :: fn(nd, nv), fxs(nd, nv), s2(nd, nv)
+    double precision, intent(out) :: xisum(nd, nv), ximax(nd, nv)
     integer, intent(out) :: nc(nd, nv)
     integer, intent(out) :: status
     double precision :: slope(n), ratio(n), decay(n), xi(n)
-    double precision :: ncd(nd), xisum(nd), ximax(nd), r, e
+    double precision :: ncd(nd), decay0
     logical :: per
     integer :: j
 !f2py threadsafe
@@ -49,58 +56,64 @@ subroutine chain_grid(n, z0, dx, periodic, nd, d, nv, v, shear_modulus, &
     fn = 0.0d0
     fxs = 0.0d0
     s2 = 0.0d0
+    xisum = 0.0d0
+    ximax = 0.0d0
     nc = 0
-    status = 0
-    if (n < 3 .or. nd < 1 .or. nv < 1) then
-        status = 1
-        return
-    end if
-    if (.not. (dx > 0.0d0 .and. shear_modulus > 0.0d0 .and. viscosity >= 0.0d0)) then
-        status = 2
-        return
-    end if
+    call check_chain_args(n, nd * nv, dx, shear_modulus, viscosity, &
+                          heat_coef, status)
+    if (status /= 0) return
     per = periodic /= 0
     call forward_slopes(n, z0, dx, per, slope)
-    xi = 0.0d0
     do j = 1, nv
-        call rates_isothermal(v(j), dx, shear_modulus, viscosity, r, e)
-        ratio = r
-        decay = e
+        call site_rates(n, slope, v(j), dx, shear_modulus, viscosity, &
+                        heat_coef, ambient /= 0, ratio, decay, xi, decay0)
         call sweep_lanes(n, z0, slope, per, nd, d, 4.0d0 * shear_modulus * dx, &
-                         ratio, decay, xi, e, fn(:, j), fxs(:, j), &
-                         ncd, s2(:, j), xisum, ximax)
+                         ratio, decay, xi, decay0, fn(:, j), fxs(:, j), &
+                         ncd, s2(:, j), xisum(:, j), ximax(:, j))
         nc(:, j) = nint(ncd)
     end do
 end subroutine chain_grid
 
 !> One steady state (d, v) with the state of every site: compression w(n)
-!> (m), force f(n) (N), contact flag contact(n).  status as chain_grid.
+!> (m), force f(n) (N), contact flag contact(n), xi(n) = alpha dT at
+!> contact sites (0 elsewhere).  Arguments and status as chain_grid.
 subroutine chain_profile(n, z0, dx, periodic, d, v, shear_modulus, viscosity, &
-                         w, f, contact, status)
-    use pyfric_chain, only: rates_isothermal, sweep_profile
+                         heat_coef, ambient, w, f, contact, xi, status)
+    use pyfric_chain, only: forward_slopes, sweep_profile, check_chain_args, &
+                            site_rates
     implicit none
-    integer, intent(in) :: n, periodic
+    integer, intent(in) :: n, periodic, ambient
     double precision, intent(in) :: z0(n), dx, d, v, shear_modulus, viscosity
-    double precision, intent(out) :: w(n), f(n)
+    double precision, intent(in) :: heat_coef
+    double precision, intent(out) :: w(n), f(n), xi(n)
     integer, intent(out) :: contact(n)
     integer, intent(out) :: status
-    double precision :: ratio(n), decay(n), r, e
+    double precision :: slope(n), ratio(n), decay(n), decay0
 
     w = 0.0d0
     f = 0.0d0
+    xi = 0.0d0
     contact = 0
-    status = 0
-    if (n < 3) then
-        status = 1
-        return
-    end if
-    if (.not. (dx > 0.0d0 .and. shear_modulus > 0.0d0 .and. viscosity >= 0.0d0)) then
-        status = 2
-        return
-    end if
-    call rates_isothermal(v, dx, shear_modulus, viscosity, r, e)
-    ratio = r
-    decay = e
+    call check_chain_args(n, 1, dx, shear_modulus, viscosity, heat_coef, status)
+    if (status /= 0) return
+    call forward_slopes(n, z0, dx, periodic /= 0, slope)
+    call site_rates(n, slope, v, dx, shear_modulus, viscosity, heat_coef, &
+                    ambient /= 0, ratio, decay, xi, decay0)
     call sweep_profile(n, z0, periodic /= 0, d, 4.0d0 * shear_modulus * dx, &
-                       ratio, decay, e, w, f, contact)
+                       ratio, decay, decay0, w, f, contact)
+    xi = xi * contact
 end subroutine chain_profile
+
+subroutine thermal_solve(n, phi, xi, status)
+    ! xi = W0(phi), the root of xi = phi*exp(-xi) (paper eq 50), for n
+    ! values.  Pure arithmetic, so the GIL is released while it runs.
+    use pyfric_thermal, only: solve_consistency
+    implicit none
+    !f2py threadsafe
+    integer, intent(in) :: n
+    double precision, intent(in) :: phi(n)
+    double precision, intent(out) :: xi(n)
+    integer, intent(out) :: status
+
+    call solve_consistency(n, phi, xi, status)
+end subroutine thermal_solve

@@ -18,11 +18,15 @@ cone
     The conical indenter, analytic (eqs 39-46) and simulated.
 estimates
     The paper's closed-form estimates for rough surfaces (eqs 59-64).
+thermal
+    The temperature consistency equation xi = phi*exp(-xi) (Lambert W,
+    eqs 31, 50), the heated cone (eqs 46-54) and the thermal groups
+    alpha, l_t, chi, beta (eqs 25, 49, 65, 66).
 """
 
 from importlib.metadata import PackageNotFoundError, version as _version
 
-from . import cone, contact, estimates, surface
+from . import cone, contact, estimates, surface, thermal
 from .material import PAPER_MATERIAL, Material
 
 try:
@@ -37,5 +41,6 @@ __all__ = [
     "contact",
     "estimates",
     "surface",
+    "thermal",
     "__version__",
 ]

@@ -64,6 +64,7 @@ py.install_sources(
     'cli.py',
     'info.py',
     'reproduction.py',
+    'thermal.py',
   ],
   subdir: 'pyfric',
 )
