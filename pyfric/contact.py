@@ -48,6 +48,12 @@ class SteadyState:
     contact_rms_slope : ndarray
         gradz_cont of eq 23 (forward slopes over contact sites); NaN where
         there is no contact.
+    mean_temperature_rise, max_temperature_rise : ndarray
+        Mean and maximum over contact sites of dT = xi/alpha in K (eq 31,
+        MODEL.md section 4); NaN where there is no contact; 0 for a
+        material without heating.
+    heating : str
+        "none", "carried" or "ambient": the thermal model used.
     n_sites : int
         Number of sites N of the profile.
     dx : float
@@ -61,6 +67,9 @@ class SteadyState:
     mu: np.ndarray
     contact_count: np.ndarray
     contact_rms_slope: np.ndarray
+    mean_temperature_rise: np.ndarray
+    max_temperature_rise: np.ndarray
+    heating: str
     n_sites: int
     dx: float
 
@@ -92,6 +101,8 @@ class SteadyProfile:
     force : ndarray (n,)
         f_i in N (eq 13), 0 off contact.
     contact : ndarray of bool (n,)
+    temperature_rise : ndarray (n,)
+        dT at contact sites in K (eq 31), 0 elsewhere and without heating.
     """
 
     x: np.ndarray
@@ -99,6 +110,7 @@ class SteadyProfile:
     elastomer: np.ndarray
     force: np.ndarray
     contact: np.ndarray
+    temperature_rise: np.ndarray
 
 
 def _check_profile(profile, dx):
@@ -155,8 +167,12 @@ def steady_state(
         single asperity; undeformed material enters at the right end (the
         domain must extend past the contact).
     heating : None, "carried" or "ambient"
-        Free relaxation of heated material (MODEL.md section 4); ignored for
-        a material without heating.  None means "carried".
+        Free relaxation of heated material (MODEL.md section 4): "carried"
+        (the default for a heated material) keeps the viscosity of the last
+        contact while the element relaxes freely; "ambient" relaxes at
+        eta0.  At a contact site of forward slope s the viscosity is
+        eta0 exp(-xi) with xi = W(2 alpha eta0 v0^2 s^2 / lambda) (eq 31).
+        Ignored for a material without heating.
 
     Returns
     -------
@@ -168,29 +184,31 @@ def steady_state(
     mode = _check_heating(heating, material)
     d = _grid_axis("indentation", indentation)
     v = _grid_axis("velocity", velocity)
-    if mode != "none":
-        raise NotImplementedError("heated chain: coming with the thermal kernel")
-    fn, fxs, nc, s2, status = _chain_grid(
+    fn, fxs, nc, s2, xisum, ximax, status = _chain_grid(
         n=z0.size, z0=z0, dx=dx, periodic=int(bool(periodic)), nd=d.size, d=d,
         nv=v.size, v=v, shear_modulus=material.shear_modulus,
-        viscosity=material.viscosity,
+        viscosity=material.viscosity, heat_coef=material.heat_coefficient,
+        ambient=int(mode == "ambient"),
     )
     if status != 0:
         raise _v.status_error("chain_grid", status)
-    return _totals(d, v, fn, fxs, nc, s2, z0.size, dx)
-
-
-def _totals(d, v, fn, fxs, nc, s2, n, dx):
     fx = np.abs(fxs)
     nc = np.asarray(nc, dtype=np.int64)
     touching = nc > 0
     with np.errstate(invalid="ignore", divide="ignore"):
         mu = np.where(touching & (fn > 0), fx / fn, np.nan)
         slope = np.where(touching, np.sqrt(s2 / np.maximum(nc, 1)), np.nan)
+        if mode == "none":
+            dt_mean = np.zeros_like(fn)
+            dt_max = np.zeros_like(fn)
+        else:
+            dt_mean = np.where(touching, xisum / np.maximum(nc, 1) / material.alpha, np.nan)
+            dt_max = np.where(touching, ximax / material.alpha, np.nan)
     return SteadyState(
         indentation=d, velocity=v, normal_force=np.ascontiguousarray(fn),
         tangential_force=np.ascontiguousarray(fx), mu=mu, contact_count=nc,
-        contact_rms_slope=slope, n_sites=n, dx=dx,
+        contact_rms_slope=slope, mean_temperature_rise=dt_mean,
+        max_temperature_rise=dt_max, heating=mode, n_sites=z0.size, dx=dx,
     )
 
 
@@ -245,15 +263,15 @@ def steady_profile(
     mode = _check_heating(heating, material)
     d = _v.real("indentation", indentation, low=0.0)
     v = _v.real("velocity", velocity, low=0.0)
-    if mode != "none":
-        raise NotImplementedError("heated chain: coming with the thermal kernel")
-    w, f, contact, status = _chain_profile(
+    w, f, contact, xi, status = _chain_profile(
         n=z0.size, z0=z0, dx=dx, periodic=int(bool(periodic)), d=d, v=v,
         shear_modulus=material.shear_modulus, viscosity=material.viscosity,
+        heat_coef=material.heat_coefficient, ambient=int(mode == "ambient"),
     )
     if status != 0:
         raise _v.status_error("chain_profile", status)
+    dt = xi / material.alpha if mode != "none" else np.zeros_like(xi)
     return SteadyProfile(
         x=np.arange(z0.size) * dx, rigid=z0 - d, elastomer=-w, force=f,
-        contact=contact.astype(bool),
+        contact=contact.astype(bool), temperature_rise=dt,
     )
