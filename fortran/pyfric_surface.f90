@@ -24,10 +24,12 @@ module pyfric_surface
     integer, parameter :: SURF_BAD_SIZE = 1
     integer, parameter :: SURF_NO_PLAN = 2
 
-    ! FFTW_MEASURE tunes the plan but costs time once per size; above this
-    ! size the one-off measurement outweighs the few transforms users ask
-    ! for, so FFTW_ESTIMATE is used instead.
-    integer, parameter :: MEASURE_MAX_N = 65536
+    ! Plans are always made with FFTW_ESTIMATE: FFTW_MEASURE picks the
+    ! algorithm by timing it, so two processes (or one process re-planning)
+    ! may pick different algorithms whose results differ in the last bit,
+    ! and a realization would then depend on the worker that made it.
+    ! ESTIMATE is deterministic for a given build; the transform is a tiny
+    ! part of any sweep's cost.
 
     type(c_ptr), save :: plan = c_null_ptr
     type(c_ptr), save :: spec_mem = c_null_ptr, prof_mem = c_null_ptr
@@ -56,7 +58,6 @@ contains
         call c_f_pointer(spec_mem, spec, [n / 2 + 1])
         call c_f_pointer(prof_mem, prof, [n])
         flags = FFTW_ESTIMATE
-        if (n <= MEASURE_MAX_N) flags = FFTW_MEASURE
         plan = fftw_plan_dft_c2r_1d(int(n, c_int), spec, prof, flags)
         if (.not. c_associated(plan)) then
             call release_plan()

@@ -18,12 +18,16 @@ cone
     The conical indenter, analytic (eqs 39-46) and simulated.
 estimates
     The paper's closed-form estimates for rough surfaces (eqs 59-64).
+sweeps
+    :func:`sweep`: labelled, resumable, parallel parameter sweeps
+    (xarray Dataset, netCDF).
 """
 
 from importlib.metadata import PackageNotFoundError, version as _version
 
 from . import cone, contact, estimates, surface
 from .material import PAPER_MATERIAL, Material
+from .sweeps import sweep
 
 try:
     __version__ = _version("pyfric")
@@ -37,5 +41,6 @@ __all__ = [
     "contact",
     "estimates",
     "surface",
+    "sweep",
     "__version__",
 ]

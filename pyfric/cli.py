@@ -12,7 +12,7 @@ import sys
 
 # Modules providing subcommands, imported lazily so that `pyfric --help`
 # stays fast and a missing optional dependency breaks only its command.
-_SUBCOMMAND_MODULES = ["pyfric.info", "pyfric.reproduction"]
+_SUBCOMMAND_MODULES = ["pyfric.info", "pyfric.reproduction", "pyfric.sweeps"]
 
 
 def build_parser() -> argparse.ArgumentParser:

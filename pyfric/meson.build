@@ -64,6 +64,7 @@ py.install_sources(
     'cli.py',
     'info.py',
     'reproduction.py',
+    'sweeps.py',
   ],
   subdir: 'pyfric',
 )
