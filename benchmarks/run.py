@@ -11,7 +11,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
 
-SECTIONS = ["bench_surface", "bench_chain"]
+SECTIONS = ["bench_surface", "bench_chain", "bench_sweep"]
 
 
 def main(argv):
