@@ -12,23 +12,10 @@ import numpy as np
 from . import _validate as _v
 from .contact import steady_state
 from .material import Material
+# eq 46 lives with the other cone relations of the thermal module.
+from .thermal import mu_over_c_isothermal as mu_over_c
 
 __all__ = ["mu_over_c", "normal_force", "tangential_force", "profile", "simulate"]
-
-
-def mu_over_c(vc):
-    """Isothermal mu/c of eq 46: (4 vc - vc^2)/(2 + vc^2) for vc < 1, else 1.
-
-    Parameters
-    ----------
-    vc : float or array_like
-        Dimensionless velocity c v0 eta / (G d) (eq 40), >= 0.
-    """
-    vc = np.asarray(vc, dtype=float)
-    if np.any(~(vc >= 0)):
-        raise ValueError("vc must be >= 0 (and not NaN)")
-    out = np.where(vc < 1.0, (4.0 * vc - vc**2) / (2.0 + vc**2), 1.0)
-    return float(out) if out.ndim == 0 else out
 
 
 def normal_force(vc, shear_modulus, indentation, slope):

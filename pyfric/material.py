@@ -58,6 +58,24 @@ class Material:
         for name, bounds in checks.items():
             object.__setattr__(self, name, _v.real(name, getattr(self, name), **bounds))
 
+    @classmethod
+    def with_heating(cls, shear_modulus, viscosity, conductivity, *, halving_dT=30.0,
+                     activation_energy=None, ambient_temperature=300.0):
+        """A heated material, alpha from the dT that halves eta or from U0.
+
+        ``alpha = ln 2 / halving_dT`` (default 30 K, the paper's "30 K
+        halves the viscosity"), or, when ``activation_energy`` U0 (J) is
+        given, ``alpha = U0 / (kB T0^2)`` (eq 25).  Note that the paper's
+        7.62 kB T0 does not give 30 K at 300 K (MODEL.md section 5).
+        """
+        from . import thermal
+
+        if activation_energy is None:
+            alpha = thermal.alpha_from_halving(halving_dT)
+        else:
+            alpha = thermal.alpha_from_activation(activation_energy, ambient_temperature)
+        return cls(shear_modulus, viscosity, conductivity, alpha, ambient_temperature)
+
     # ----------------------------------------------------------------- groups
     @property
     def relaxation_time(self) -> float:
