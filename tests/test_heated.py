@@ -112,3 +112,19 @@ def test_temperature_fields(rough):
 def test_bad_heating_argument():
     with pytest.raises(ValueError, match="heating"):
         contact.steady_state(np.zeros(10), 1e-6, 0.0, 1.0, PAPER_MATERIAL, heating="warm")
+
+
+def test_material_thermal_groups():
+    m = Material.with_heating(10e6, 1e4, 0.013)
+    assert m == PAPER_MATERIAL and m.has_heating
+    # MODEL.md section 1: chi = 0.00889 and l_t = 10.6 h for the paper's values
+    assert m.chi(H) == pytest.approx(0.00889, abs=5e-6)
+    assert m.thermal_length / H == pytest.approx(10.6, abs=0.05)
+    assert m.heat_coefficient == pytest.approx(2 * m.alpha * m.viscosity / m.conductivity)
+    u0 = Material.with_heating(10e6, 1e4, 0.013, activation_energy=7.62 * 1.380649e-23 * 300.0)
+    assert u0.alpha == pytest.approx(7.62 / 300.0, rel=1e-12)
+    assert not Material(10e6, 1e4).has_heating and Material(10e6, 1e4).chi(H) == 0.0
+    with pytest.raises(ValueError, match="conductivity"):
+        Material(10e6, 1e4, conductivity=0.0, alpha=0.02)
+    with pytest.raises(ValueError, match="alpha"):
+        Material(10e6, 1e4, conductivity=0.013, alpha=-1.0)
