@@ -14,7 +14,7 @@ import tempfile
 import numpy as np
 from _timing import best_time, row
 
-from pyfric import Material, contact, surface
+from pyfric import PAPER_MATERIAL, Material, contact, surface
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -57,6 +57,10 @@ def main():
     row("Fortran lane kernel (target <= 0.5)", t_f / updates * 1e9, "ns/site update")
     row("scalar C loop baseline, -O2", t_c / updates * 1e9, "ns/site update")
     row("speed-up (target >= 6)", t_c / t_f, "x")
+    # issue 4: the heated chain, consistency solves included (one per site
+    # and velocity, shared by the 32 indentations)
+    t_h = best_time(lambda: contact.steady_state(z0, dx, d, v, PAPER_MATERIAL), repeat=5)
+    row("heated chain, 'carried' (solver included)", t_h / updates * 1e9, "ns/site update")
 
 
 if __name__ == "__main__":

@@ -30,6 +30,7 @@
 !> keeps it branch-free.
 module pyfric_chain
     use pyfric_kinds, only: dp
+    use pyfric_thermal, only: solve_consistency
     implicit none
     private
     ! Below these a compression (m) is zero and a decay factor is complete
@@ -38,7 +39,8 @@ module pyfric_chain
     real(dp), parameter :: DECAY_MIN = 1.0e-100_dp
 
     public :: forward_slopes, deepest_site, sweep_order, rates_isothermal, &
-              sweep_lanes, sweep_profile, kelvin_step
+              sweep_lanes, sweep_profile, kelvin_step, check_chain_args, &
+              site_rates
 
 contains
 
@@ -204,5 +206,55 @@ contains
             contact(i) = nint(c)
         end do
     end subroutine sweep_profile
+
+    !> Status for the chain wrappers: 1 bad sizes, 2 bad parameters, else 0.
+    pure subroutine check_chain_args(n, cases, dx, shear_modulus, &
+                                     viscosity, heat_coef, status)
+        integer, intent(in) :: n, cases
+        real(dp), intent(in) :: dx, shear_modulus, viscosity, heat_coef
+        integer, intent(out) :: status
+
+        status = 0
+        if (n < 3 .or. cases < 1) then
+            status = 1
+        else if (.not. (dx > 0.0_dp .and. shear_modulus > 0.0_dp .and. &
+                        viscosity >= 0.0_dp .and. heat_coef >= 0.0_dp)) then
+            status = 2
+        end if
+    end subroutine check_chain_args
+
+    !> Per-site rates for one velocity (MODEL.md section 4).  Without heating
+    !> every site has the ambient tau/dt and decay factor and xi = 0.  With
+    !> heating, a contact site of slope s has xi = W(heat_coef v^2 s^2) and
+    !> eta = eta0 exp(-xi); the decay factor a lane takes from it is that
+    !> site's ("carried") or the ambient one ("ambient").  The solves happen
+    !> once per velocity and serve every indentation of the batch.
+    pure subroutine site_rates(n, slope, v, dx, shear_modulus, viscosity, &
+                               heat_coef, ambient, ratio, decay, xi, decay0)
+        integer, intent(in) :: n
+        real(dp), intent(in) :: slope(n), v, dx, shear_modulus, viscosity
+        real(dp), intent(in) :: heat_coef
+        logical, intent(in) :: ambient
+        real(dp), intent(out) :: ratio(n), decay(n), xi(n), decay0
+        real(dp) :: r0
+        integer :: st
+
+        call rates_isothermal(v, dx, shear_modulus, viscosity, r0, decay0)
+        if (heat_coef > 0.0_dp .and. v > 0.0_dp) then
+            call solve_consistency(n, heat_coef * v**2 * slope**2, xi, st)
+            call rates_isothermal(v, dx, shear_modulus, viscosity * exp(-xi), &
+                                  ratio, decay)
+            ! A site whose tau equals the ambient one takes the ambient
+            ! decay factor itself: the vectorised exp above may differ from
+            ! the scalar one in the last bit, and negligible heating must
+            ! give the isothermal numbers exactly.
+            where (ratio == r0) decay = decay0
+            if (ambient) decay = decay0
+        else
+            xi = 0.0_dp
+            ratio = r0
+            decay = decay0
+        end if
+    end subroutine site_rates
 
 end module pyfric_chain

@@ -65,6 +65,7 @@ py.install_sources(
     'info.py',
     'reproduction.py',
     'sweeps.py',
+    'thermal.py',
   ],
   subdir: 'pyfric',
 )

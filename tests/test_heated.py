@@ -1,0 +1,130 @@
+"""The heated Kelvin chain and the heated cone (issue 4, MODEL.md section 4)."""
+
+import numpy as np
+import pytest
+
+from pyfric import PAPER_MATERIAL, Material, cone, contact, surface, thermal
+
+H, L, N = 0.5e-6, 0.01, 5000
+DX = L / N
+C, D = 0.1, 1e-6  # cone slope and indentation
+
+
+def cone_material(chi):
+    """The paper's elastomer with lambda chosen so that chi_cone = chi at d = D."""
+    p = PAPER_MATERIAL
+    lam = 2 * p.alpha * p.shear_modulus**2 * D**2 / (chi * p.viscosity)
+    return Material(p.shear_modulus, p.viscosity, conductivity=lam, alpha=p.alpha)
+
+
+@pytest.fixture(scope="module")
+def rough():
+    return surface.self_affine(N, L, H, 0.7, realizations=40, seed=77)
+
+
+def test_no_heating_is_the_isothermal_model(rough):
+    z0 = rough[0]
+    d = np.array([0.0, 0.3e-6, 3e-6])
+    v = np.geomspace(2e-6, 20, 9)
+    iso = contact.steady_state(z0, DX, d, v, Material(10e6, 1e4))
+    for mode in ("carried", "ambient"):
+        # alpha = 0 and lambda = inf: the same model, bit for bit
+        for mat in (Material(10e6, 1e4, conductivity=0.013, alpha=0.0),
+                    Material(10e6, 1e4, conductivity=np.inf, alpha=0.02)):
+            res = contact.steady_state(z0, DX, d, v, mat, heating=mode)
+            assert np.array_equal(res.normal_force, iso.normal_force)
+            assert np.array_equal(res.tangential_force, iso.tangential_force)
+            assert np.array_equal(res.contact_count, iso.contact_count)
+        # negligible heating through the heated code path: the same numbers
+        faint = Material(10e6, 1e4, conductivity=1e250, alpha=0.02)
+        assert faint.has_heating
+        res = contact.steady_state(z0, DX, d, v, faint, heating=mode)
+        np.testing.assert_array_equal(res.normal_force, iso.normal_force)
+        np.testing.assert_array_equal(res.tangential_force, iso.tangential_force)
+        assert np.array_equal(res.contact_count, iso.contact_count)
+
+
+@pytest.mark.parametrize("chi", [0.1, 1.0])
+def test_heated_cone_follows_eq52_and_eq54(chi):
+    mat = cone_material(chi)
+    assert mat.chi(D) == pytest.approx(chi, rel=1e-12)
+    vc = np.geomspace(0.1, 20, 12)
+    z0, dx = cone.profile(C, D, 20_001)
+    v0 = vc * mat.shear_modulus * D / (C * mat.viscosity)
+    res = contact.steady_state(z0, dx, D, v0, mat, periodic=False)
+    assert res.heating == "carried"
+    sim = res.mu[0] / C
+    np.testing.assert_allclose(sim, thermal.mu_over_c_heated(chi, vc), rtol=0.01)
+    # eq 54: the same runs through their temperature rise and beta
+    beta = thermal.beta(mat.conductivity, mat.viscosity, mat.shear_modulus, D)
+    dT = res.mean_temperature_rise[0]
+    np.testing.assert_allclose(sim, thermal.mu_over_c_temperature(dT, mat.alpha, beta), rtol=0.01)
+    # every contact site of the cone has the same slope, hence one
+    # temperature -- up to the rounding of the sampled slopes c|x|, whose
+    # differences carry a relative error of about eps * |x|/dx ~ 1e-12
+    np.testing.assert_allclose(res.max_temperature_rise[0], dT, rtol=1e-10)
+    np.testing.assert_allclose(mat.alpha * dT, thermal.xi_star(chi, vc), rtol=1e-10)
+
+
+def test_model_md_value_at_chi_1():
+    # MODEL.md section 4: 0.8387 from the simulation against 0.8386 (eq 52)
+    assert cone.simulate(1.0, cone_material(1.0), slope=C, indentation=D) == pytest.approx(0.8387, abs=2e-4)
+
+
+def test_ambient_mode_is_different():
+    mat = cone_material(1.0)
+    vc = np.array([1.0, 2.0, 5.0])
+    carried = cone.simulate(vc, mat, slope=C, indentation=D, heating="carried")
+    ambient = cone.simulate(vc, mat, slope=C, indentation=D, heating="ambient")
+    np.testing.assert_allclose(ambient, 1.0, rtol=1e-12)
+    assert np.all(carried < 0.9)
+
+
+def test_rough_surface_heated_maximum(rough):
+    gradz = surface.rms_slope_exact(N, L, H, 0.7)
+    v_h = np.logspace(-1, 4, 41)
+    mus = np.array([
+        contact.steady_state_dimensionless(z, DX, [0.005, 20.0], v_h, PAPER_MATERIAL,
+                                           rms_height=H, rms_slope=gradz).mu
+        for z in rough
+    ])
+    ensemble = np.nanmean(mus, axis=0) / gradz
+    assert ensemble[0].max() == pytest.approx(1.16, abs=0.03)  # paper: 1.16
+    assert ensemble[1].max() < 0.6  # dbar = 20 > l_t/h: the plateau is never reached
+
+
+def test_temperature_fields(rough):
+    z0 = rough[1]
+    res = contact.steady_state(z0, DX, [H, -z0.min() * 0], [1e-3, 1.0], PAPER_MATERIAL)
+    assert np.all(res.max_temperature_rise >= res.mean_temperature_rise)
+    assert res.max_temperature_rise[0, 1] > res.max_temperature_rise[0, 0] > 0
+    prof = contact.steady_profile(z0, DX, H, 1.0, PAPER_MATERIAL)
+    assert prof.temperature_rise[~prof.contact].max() == 0
+    assert prof.temperature_rise[prof.contact].max() == pytest.approx(res.max_temperature_rise[0, 1], rel=1e-12)
+    # per site, dT solves the consistency equation eq 31 with the forward slope
+    s = (np.roll(z0, -1) - z0) / DX
+    m = PAPER_MATERIAL
+    dT = prof.temperature_rise[prof.contact]
+    rhs = 2 * m.viscosity * 1.0**2 * s[prof.contact] ** 2 / m.conductivity * np.exp(-m.alpha * dT)
+    np.testing.assert_allclose(dT, rhs, rtol=1e-12)
+
+
+def test_bad_heating_argument():
+    with pytest.raises(ValueError, match="heating"):
+        contact.steady_state(np.zeros(10), 1e-6, 0.0, 1.0, PAPER_MATERIAL, heating="warm")
+
+
+def test_material_thermal_groups():
+    m = Material.with_heating(10e6, 1e4, 0.013)
+    assert m == PAPER_MATERIAL and m.has_heating
+    # MODEL.md section 1: chi = 0.00889 and l_t = 10.6 h for the paper's values
+    assert m.chi(H) == pytest.approx(0.00889, abs=5e-6)
+    assert m.thermal_length / H == pytest.approx(10.6, abs=0.05)
+    assert m.heat_coefficient == pytest.approx(2 * m.alpha * m.viscosity / m.conductivity)
+    u0 = Material.with_heating(10e6, 1e4, 0.013, activation_energy=7.62 * 1.380649e-23 * 300.0)
+    assert u0.alpha == pytest.approx(7.62 / 300.0, rel=1e-12)
+    assert not Material(10e6, 1e4).has_heating and Material(10e6, 1e4).chi(H) == 0.0
+    with pytest.raises(ValueError, match="conductivity"):
+        Material(10e6, 1e4, conductivity=0.0, alpha=0.02)
+    with pytest.raises(ValueError, match="alpha"):
+        Material(10e6, 1e4, conductivity=0.013, alpha=-1.0)
