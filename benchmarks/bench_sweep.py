@@ -16,6 +16,7 @@ import numpy as np
 from _timing import row
 
 import pyfric
+from pyfric import sweeps
 
 HURST = np.round(np.arange(1, 10) * 0.1, 10)
 DBAR = np.logspace(-2.0, 0.5, 20)
@@ -31,6 +32,26 @@ def _run(workers, realizations=200):
     return time.perf_counter() - start, ds
 
 
+def _machine_speedup(chunk=25):
+    """Speed-up of the bare kernel: one chunk alone vs two at once in two
+    processes.  The ceiling for any sweep on this machine (shared vCPUs,
+    memory bandwidth), whatever its chunking."""
+    spec = sweeps._make_spec(0.7, DBAR, None, V_H, None, MATERIAL, None, 5000, 0.01,
+                             0.5e-6, 2 * chunk, 12)
+    start = time.perf_counter()
+    sweeps._run_chunk(spec, 0, 0, chunk)
+    alone = time.perf_counter() - start
+    pool = sweeps._process_pool(2)
+    try:
+        list(pool.map(sweeps._run_chunk, [spec] * 2, [0, 0], [0, 0], [1, 1]))  # start-up
+        start = time.perf_counter()
+        list(pool.map(sweeps._run_chunk, [spec] * 2, [0, 0], [0, chunk], [chunk, 2 * chunk]))
+        both = time.perf_counter() - start
+    finally:
+        pool.shutdown()
+    return 2 * alone / both
+
+
 def main():
     print("Sweep: paper Fig 12 (H 0.1..0.9, 200 realizations, N = 5000, "
           "20 x 40 dbar x vH, isothermal)")
@@ -42,6 +63,7 @@ def main():
     row("2 workers (process pool), wall time", t2, "s")
     row("speed-up 2 workers / 1 worker", t1 / t2, "x")
     row("site updates per second, 2 workers", updates / t2, "1/s")
+    row("machine ceiling: bare kernel, 2 processes / 1", _machine_speedup(), "x")
     row("identical Datasets (1 = yes)", float(ds1.identical(ds2)), "")
     peak = (ds2.mu_mean / ds2.gradz).max(dim=("dbar", "v_h"))
     print("  max mu/gradz per H (MODEL.md: 1.37-1.45): "
