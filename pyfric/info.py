@@ -22,7 +22,21 @@ def build_info() -> dict:
         "cpu cores": str(os.cpu_count()),
         "kernel threads": "1 per call (the chain wrapper releases the GIL; "
                           "sweeps parallelise over processes)",
+        "sweep executors": "local process pool (default, all cores), any "
+                           "concurrent.futures.Executor, dask.distributed "
+                           f"({_version_of('distributed')})",
+        "xarray": _version_of("xarray"),
+        "h5netcdf": _version_of("h5netcdf"),
     }
+
+
+def _version_of(dist) -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version(dist)
+    except PackageNotFoundError:
+        return "not installed"
 
 
 def _run(args) -> int:

@@ -109,6 +109,16 @@ def _process_pool(workers):
     return cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
 
 
+def _in_flight(pool, todo: int) -> int:
+    """How many chunks to keep submitted at once."""
+    if isinstance(pool, SerialExecutor):
+        return 1
+    workers = getattr(pool, "_max_workers", None)  # Process/ThreadPoolExecutor
+    if isinstance(workers, int) and workers > 0:
+        return 2 * workers
+    return todo  # e.g. Dask: its scheduler queues and balances
+
+
 def _resolve_executor(executor, workers):
     """(executor, owned): owned executors are shut down by :func:`sweep`."""
     if executor is not None:
@@ -493,16 +503,31 @@ def sweep(
     if todo:
         pool, owned = _resolve_executor(executor, workers)
         try:
-            futures = {pool.submit(_run_chunk, spec, *chunk): chunk for chunk in todo}
-            for future in cf.as_completed(futures):
-                chunk = futures[future]
-                result = future.result()
-                if store is not None:
-                    store.save(*chunk, result)
-                place(chunk, result)
-                stats.computed += 1
-                stats.computed_chunks.append(chunk)
-                bar.update(chunk[2] - chunk[1])
+            # A bounded number of chunks in flight: each finished chunk is
+            # checkpointed as soon as it is done (with the in-process
+            # executor, right after it ran), and results do not pile up.
+            window = _in_flight(pool, len(todo))
+            queue = iter(todo)
+            running = {}
+            for chunk in queue:
+                running[pool.submit(_run_chunk, spec, *chunk)] = chunk
+                if len(running) >= window:
+                    break
+            while running:
+                finished, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED)
+                for future in finished:
+                    chunk = running.pop(future)
+                    result = future.result()
+                    if store is not None:
+                        store.save(*chunk, result)
+                    place(chunk, result)
+                    stats.computed += 1
+                    stats.computed_chunks.append(chunk)
+                    bar.update(chunk[2] - chunk[1])
+                for chunk in queue:
+                    running[pool.submit(_run_chunk, spec, *chunk)] = chunk
+                    if len(running) >= window:
+                        break
         except BaseException:
             if owned:
                 pool.shutdown(wait=False, cancel_futures=True)

@@ -129,15 +129,30 @@ def test_si_axes(reference):
     np.testing.assert_allclose(ds.v_h.values[0], SMALL["v_h"], rtol=1e-14)
 
 
-def test_heated_sweep_reports_temperatures():
+@pytest.mark.parametrize("heating", [None, "ambient"])
+def test_heated_sweep_reports_temperatures(heating):
+    kw = {**SMALL, "material": pyfric.PAPER_MATERIAL, "hurst": [0.7], "realizations": 2,
+          "v_h": [0.1, 10.0, 300.0], "heating": heating}
     try:
-        ds = sweeps.sweep(**{**SMALL, "material": pyfric.PAPER_MATERIAL, "hurst": [0.7],
-                             "realizations": 2}, workers=1)
+        ds = sweeps.sweep(**kw, workers=1)
     except NotImplementedError:
         pytest.skip("heated chain not in this build yet")
-    assert ds.attrs["heating"] == "carried"
-    for name in ("mean_dT", "max_dT", "mean_dT_mean", "max_dT_sem"):
-        assert name in ds and ds[name].attrs.get("units", "K") == "K"
+    assert ds.attrs["heating"] == (heating or "carried")
+    assert ds.attrs["chi"] == pyfric.PAPER_MATERIAL.chi(SMALL["rms_height"])
+    for name in ("mean_dT", "max_dT", "mean_dT_mean", "mean_dT_sem", "max_dT_mean"):
+        assert name in ds and ds[name].attrs["units"] == "K"
+    z = surface.self_affine(SMALL["n"], SMALL["length"], SMALL["rms_height"], 0.7,
+                            realizations=2, seed=SMALL["seed"])
+    gradz = float(ds.gradz[0])
+    for r in range(2):
+        res = contact.steady_state_dimensionless(
+            z[r], SMALL["length"] / SMALL["n"], SMALL["dbar"], kw["v_h"],
+            pyfric.PAPER_MATERIAL, rms_height=SMALL["rms_height"], rms_slope=gradz,
+            heating=heating)
+        np.testing.assert_array_equal(ds.mean_dT.values[0, r], res.mean_temperature_rise)
+        np.testing.assert_array_equal(ds.max_dT.values[0, r], res.max_temperature_rise)
+        np.testing.assert_array_equal(ds.mu.values[0, r], res.mu)
+    assert np.nanmax(ds.max_dT.values) > 0
 
 
 def test_netcdf_round_trip(reference, tmp_path):
