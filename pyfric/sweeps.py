@@ -286,9 +286,9 @@ def _chunks(spec: _Spec, chunk_size: int):
 
 
 def _default_chunk_size(spec: _Spec, workers_hint: int) -> int:
-    # Enough chunks per worker to balance the load (>= 4 each), few enough
+    # Enough chunks per worker to balance the load (>= 8 each), few enough
     # that the per-chunk overhead (pickling, one synthesis) stays small.
-    per_h = max(1, math.ceil(4 * workers_hint / len(spec.hurst)))
+    per_h = max(1, math.ceil(8 * workers_hint / len(spec.hurst)))
     return max(1, min(spec.realizations, math.ceil(spec.realizations / per_h), 50))
 
 
@@ -439,7 +439,7 @@ def sweep(
     workers : int, optional
         Size of the default process pool (ignored with ``executor``).
     chunk_size : int, optional
-        Realizations per chunk (default: about four chunks per worker, at
+        Realizations per chunk (default: about eight chunks per worker, at
         most 50 realizations).  The result does not depend on it.
     checkpoint : path, optional
         Directory for finished chunks; a sweep started again with the same

@@ -308,3 +308,11 @@ def test_cli_bad_toml_names_the_key_and_writes_nothing(tmp_path, capsys, edit, k
 def test_cli_help_lists_sweep():
     text = cli.build_parser().format_help()
     assert "sweep" in text and "info" in text
+
+
+def test_progress_bar_only_on_a_terminal(capsys):
+    kw = {**SMALL, "hurst": [0.5], "realizations": 2, "progress": None}
+    sweeps.sweep(**kw, workers=1)  # stderr captured: not a terminal, no bar
+    assert capsys.readouterr().err == ""
+    sweeps.sweep(**{**kw, "progress": True}, workers=1)
+    assert "pyfric sweep" in capsys.readouterr().err
