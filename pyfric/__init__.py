@@ -22,12 +22,16 @@ thermal
     The temperature consistency equation xi = phi*exp(-xi) (Lambert W,
     eqs 31, 50), the heated cone (eqs 46-54) and the thermal groups
     alpha, l_t, chi, beta (eqs 25, 49, 65, 66).
+sweeps
+    :func:`sweep`: labelled, resumable, parallel parameter sweeps
+    (xarray Dataset, netCDF).
 """
 
 from importlib.metadata import PackageNotFoundError, version as _version
 
 from . import cone, contact, estimates, surface, thermal
 from .material import PAPER_MATERIAL, Material
+from .sweeps import sweep
 
 try:
     __version__ = _version("pyfric")
@@ -41,6 +45,7 @@ __all__ = [
     "contact",
     "estimates",
     "surface",
+    "sweep",
     "thermal",
     "__version__",
 ]
