@@ -271,8 +271,7 @@ def _run_chunk(spec: _Spec, ih: int, r0: int, r1: int) -> dict:
     for j in range(r1 - r0):
         res = steady_state(z[j], dx, d, v, spec.material, heating=heating)
         for name, (attr, _, _) in outputs.items():
-            value = getattr(res, attr, None)
-            out[name][j] = np.nan if value is None else value
+            out[name][j] = getattr(res, attr)
     return out
 
 

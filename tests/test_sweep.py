@@ -133,10 +133,7 @@ def test_si_axes(reference):
 def test_heated_sweep_reports_temperatures(heating):
     kw = {**SMALL, "material": pyfric.PAPER_MATERIAL, "hurst": [0.7], "realizations": 2,
           "v_h": [0.1, 10.0, 300.0], "heating": heating}
-    try:
-        ds = sweeps.sweep(**kw, workers=1)
-    except NotImplementedError:
-        pytest.skip("heated chain not in this build yet")
+    ds = sweeps.sweep(**kw, workers=1)
     assert ds.attrs["heating"] == (heating or "carried")
     assert ds.attrs["chi"] == pyfric.PAPER_MATERIAL.chi(SMALL["rms_height"])
     for name in ("mean_dT", "max_dT", "mean_dT_mean", "mean_dT_sem", "max_dT_mean"):
