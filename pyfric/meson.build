@@ -56,6 +56,7 @@ py.install_sources(
   [
     '__init__.py',
     '_validate.py',
+    '_files.py',
     'surface.py',
     'material.py',
     'contact.py',

@@ -24,6 +24,8 @@ import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from ._files import atomic_path
+
 __all__ = ["Claim", "claim", "report", "save_figure", "run"]
 
 _FIGURE_DIR_ENV = "PYFRIC_FIGURE_DIR"
@@ -58,9 +60,8 @@ def save_figure(fig, name: str) -> None:
         return
     d.mkdir(parents=True, exist_ok=True)
     for ext in ("png", "pdf"):
-        tmp = d / f".{name}.{ext}.tmp"
-        fig.savefig(tmp, format=ext, dpi=200, bbox_inches="tight")
-        os.replace(tmp, d / f"{name}.{ext}")  # never leave a half-written file
+        with atomic_path(d / f"{name}.{ext}") as tmp:
+            fig.savefig(tmp, format=ext, dpi=200, bbox_inches="tight")
 
 
 def claim(figure: str, text: str, paper, reproduced, passed: bool) -> Claim:
@@ -114,9 +115,8 @@ def _write_table_into_readme(readme: Path, claims) -> None:
         text = head + block + tail
     else:
         text = text.rstrip() + "\n\n" + block + "\n"
-    tmp = readme.with_suffix(".md.tmp")
-    tmp.write_text(text)
-    os.replace(tmp, readme)
+    with atomic_path(readme) as tmp:
+        Path(tmp).write_text(text)
 
 
 def run(notebooks_dir="reproduce", out="out/figures", figures=None, update=False,
@@ -154,9 +154,8 @@ def run(notebooks_dir="reproduce", out="out/figures", figures=None, update=False
             print(f"{path.name:<40} {time.perf_counter() - start:7.1f} s wall  {status}",
                   flush=True)
             if update and status == "ok":
-                tmp = path.with_suffix(".ipynb.tmp")
-                nbformat.write(nb, tmp)
-                os.replace(tmp, path)
+                with atomic_path(path) as tmp:
+                    nbformat.write(nb, tmp)
     finally:
         if env_before is None:
             os.environ.pop(_FIGURE_DIR_ENV, None)

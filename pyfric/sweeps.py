@@ -35,7 +35,6 @@ import json
 import math
 import os
 import sys
-import tempfile
 import time
 import warnings
 from dataclasses import asdict, dataclass, field
@@ -44,6 +43,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _validate as _v
+from ._files import atomic_path, atomic_write
 from .material import PAPER_MATERIAL, Material
 
 __all__ = [
@@ -299,23 +299,6 @@ def _chunk_name(ih, r0, r1) -> str:
     return f"chunk-h{ih:04d}-r{r0:07d}-{r1:07d}.npz"
 
 
-def _atomic_write(path: Path, write) -> None:
-    """Write through ``write(fileobj)`` to a temporary file, then rename."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            write(fh)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-
-
 class _Checkpoint:
     def __init__(self, directory, spec: _Spec):
         self.dir = Path(directory)
@@ -338,7 +321,7 @@ class _Checkpoint:
                 )
         else:
             payload = {"digest": self.digest, "spec": spec.canonical()}
-            _atomic_write(meta, lambda fh: fh.write(
+            atomic_write(meta, lambda fh: fh.write(
                 json.dumps(payload, indent=1, sort_keys=True).encode()))
 
     def load(self, ih, r0, r1, names, shape):
@@ -358,7 +341,7 @@ class _Checkpoint:
 
     def save(self, ih, r0, r1, result):
         path = self.dir / _chunk_name(ih, r0, r1)
-        _atomic_write(path, lambda fh: np.savez(fh, digest=np.array(self.digest), **result))
+        atomic_write(path, lambda fh: np.savez(fh, digest=np.array(self.digest), **result))
 
 
 # --------------------------------------------------------------------------
@@ -786,18 +769,8 @@ def save(ds, path) -> None:
 
     Load it back with ``xarray.open_dataset(path, engine="h5netcdf")``.
     """
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
-    try:
+    with atomic_path(path) as tmp:
         ds.to_netcdf(tmp, engine="h5netcdf")
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
 
 
 def sweep_from_config(path, **overrides):
