@@ -30,6 +30,10 @@ fortran_args = [
   # gcc from inlining public module procedures such as kelvin_step into
   # the lane loop (they could be interposed at load time): 4.5x slower.
   '-fno-semantic-interposition',
+  # pyfric never enables floating-point traps; without this flag gcc will
+  # not if-convert MERGE in the chain's lane loop (it may not evaluate both
+  # operands speculatively), and the isothermal kernel runs 3.5x slower.
+  '-fno-trapping-math',
   # No -ffast-math: NaN (no contact) and exact IEEE comparisons are part
   # of the results, and tests compare with NumPy to 1e-12.
 ]

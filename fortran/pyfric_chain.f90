@@ -143,7 +143,7 @@ contains
         logical, intent(in) :: periodic
         real(dp), intent(out) :: fn(nd), fxs(nd), nc(nd), s2(nd)
         real(dp), intent(out) :: xisum(nd), ximax(nd)
-        real(dp) :: w(nd), ec(nd), f, c
+        real(dp) :: w(nd), ec(nd), f, c, g, wf
         integer :: order(n), step, i, i0, l
 
         fn = 0.0_dp
@@ -161,6 +161,32 @@ contains
             i0 = order(n)
             w = max(d - z0(i0), 0.0_dp)
             ec = merge(decay(i0), decay0, d - z0(i0) > 0.0_dp)
+        end if
+        if (all(xi == 0.0_dp) .and. all(decay == decay0)) then
+            ! No heating: every lane keeps decay0 and xi = 0, so the step
+            ! needs neither the carried decay factor nor the xi sums.  This
+            ! is kelvin_step written out with MERGE, which (with
+            ! -fno-trapping-math) vectorises to masked moves and halves the
+            ! cost of the common isothermal case.  Both forms are exact
+            ! selections of the same arithmetic, so they agree to the bit
+            ! (tests/test_heated.py compares them).
+            do step = 1, n
+                i = order(step)
+                do l = 1, nd
+                    g = d(l) - z0(i)
+                    wf = w(l) * decay0
+                    wf = merge(wf, 0.0_dp, wf >= W_FLUSH)
+                    f = merge(max(kspring * (g + ratio(i) * (g - w(l))), 0.0_dp), &
+                              0.0_dp, g > wf)
+                    c = merge(1.0_dp, 0.0_dp, g > wf)
+                    w(l) = merge(g, wf, g > wf)
+                    fn(l) = fn(l) + f
+                    fxs(l) = fxs(l) + f * slope(i)
+                    nc(l) = nc(l) + c
+                    s2(l) = s2(l) + c * slope(i)**2
+                end do
+            end do
+            return
         end if
         do step = 1, n
             i = order(step)
