@@ -125,6 +125,22 @@ contains
         ec = c * decay + (1.0_dp - c) * ec
     end subroutine kelvin_step
 
+    !> State of one lane before its first step.  Periodic: that of the
+    !> deepest site i0 (interference g0, decay factor decay_i0), in contact
+    !> wherever g0 > 0; otherwise undeformed material at the ambient decay.
+    elemental subroutine start_state(periodic, g0, decay_i0, decay0, w, ec)
+        logical, intent(in) :: periodic
+        real(dp), intent(in) :: g0, decay_i0, decay0
+        real(dp), intent(out) :: w, ec
+
+        w = 0.0_dp
+        ec = decay0
+        if (periodic .and. g0 > 0.0_dp) then
+            w = g0
+            ec = decay_i0
+        end if
+    end subroutine start_state
+
     !> Steady state for one velocity and nd indentations (lanes).
     !>
     !> ratio(i), xi(i): tau/dt and the dimensionless temperature rise at
@@ -152,16 +168,9 @@ contains
         s2 = 0.0_dp
         xisum = 0.0_dp
         ximax = 0.0_dp
-        ! Starting state: periodic -- the deepest site, in contact wherever
-        ! its interference is positive; otherwise undeformed material.
-        w = 0.0_dp
-        ec = decay0
         call sweep_order(n, z0, periodic, order)
-        if (periodic) then
-            i0 = order(n)
-            w = max(d - z0(i0), 0.0_dp)
-            ec = merge(decay(i0), decay0, d - z0(i0) > 0.0_dp)
-        end if
+        i0 = order(n)
+        call start_state(periodic, d - z0(i0), decay(i0), decay0, w, ec)
         if (all(xi == 0.0_dp) .and. all(decay == decay0)) then
             ! No heating: every lane keeps decay0 and xi = 0, so the step
             ! needs neither the carried decay factor nor the xi sums.  This
@@ -216,14 +225,9 @@ contains
         real(dp) :: wl, ec, c
         integer :: order(n), step, i, i0
 
-        wl = 0.0_dp
-        ec = decay0
         call sweep_order(n, z0, periodic, order)
-        if (periodic) then
-            i0 = order(n)
-            wl = max(d - z0(i0), 0.0_dp)
-            if (d - z0(i0) > 0.0_dp) ec = decay(i0)
-        end if
+        i0 = order(n)
+        call start_state(periodic, d - z0(i0), decay(i0), decay0, wl, ec)
         do step = 1, n
             i = order(step)
             call kelvin_step(d - z0(i), ratio(i), decay(i), kspring, &
