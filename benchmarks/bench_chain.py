@@ -4,6 +4,9 @@ Both compute the one-pass steady state of a 32 x 64 (d x v) grid on an
 N = 5000 profile; the C baseline (chain_baseline.c, compiled here with the
 system C compiler at -O2) runs one case at a time.  Targets (issue 3):
 <= 0.5 ns per site update single-threaded, >= 6x faster than the baseline.
+The baseline also runs with flush-to-zero, as the kernel does, so that the
+speed-up from the lane layout can be told from that from avoiding
+subnormal arithmetic.
 """
 
 import ctypes
@@ -26,10 +29,10 @@ def _compile_baseline():
                     os.path.join(HERE, "chain_baseline.c"), "-lm"], check=True)
     dll = ctypes.CDLL(lib)
     dbl = np.ctypeslib.ndpointer(np.float64, flags="C_CONTIGUOUS")
-    dll.chain_scalar.argtypes = [ctypes.c_int, dbl, dbl, ctypes.c_double, ctypes.c_int, dbl,
-                                 ctypes.c_int, dbl, ctypes.c_double, ctypes.c_double,
-                                 dbl, dbl, dbl]
-    return dll.chain_scalar
+    for fn in (dll.chain_scalar, dll.chain_scalar_ftz):
+        fn.argtypes = [ctypes.c_int, dbl, dbl, ctypes.c_double, ctypes.c_int, dbl,
+                       ctypes.c_int, dbl, ctypes.c_double, ctypes.c_double, dbl, dbl, dbl]
+    return dll.chain_scalar, dll.chain_scalar_ftz
 
 
 def main():
@@ -43,20 +46,29 @@ def main():
     updates = n * nd * nv
 
     t_f = best_time(lambda: contact.steady_state(z0, dx, d, v, mat), repeat=5)
-    baseline = _compile_baseline()
+    baseline, baseline_ftz = _compile_baseline()
     slope = (np.roll(z0, -1) - z0) / dx
-    fn, fxs, nc = (np.zeros(nd * nv) for _ in range(3))
-    call = lambda: baseline(n, z0, slope, dx, nd, d, nv, v, mat.shear_modulus,
-                            mat.viscosity, fn, fxs, nc)
-    t_c = best_time(call, repeat=3)
-    # the two compute the same thing
     ref = contact.steady_state(z0, dx, d, v, mat)
-    assert np.allclose(fn.reshape(nv, nd).T, ref.normal_force, rtol=1e-9)
+    times = []
+    for loop in (baseline, baseline_ftz):
+        fn, fxs, nc = (np.zeros(nd * nv) for _ in range(3))
+        call = lambda: loop(n, z0, slope, dx, nd, d, nv, v, mat.shear_modulus,
+                            mat.viscosity, fn, fxs, nc)
+        times.append(best_time(call, repeat=3))
+        # the two compute the same thing
+        assert np.allclose(fn.reshape(nv, nd).T, ref.normal_force, rtol=1e-9)
+    t_c, t_cz = times
 
     print(f"Kelvin chain, isothermal ({nd} x {nv} grid, N = {n}, single thread)")
     row("Fortran lane kernel (target <= 0.5)", t_f / updates * 1e9, "ns/site update")
     row("scalar C loop baseline, -O2", t_c / updates * 1e9, "ns/site update")
     row("speed-up (target >= 6)", t_c / t_f, "x")
+    row("scalar C loop baseline, -O2, flush-to-zero", t_cz / updates * 1e9, "ns/site update")
+    row("speed-up over the flush-to-zero baseline", t_cz / t_f, "x")
+    # lanes are (d, v) pairs, so a grid with one indentation fills the
+    # blocks as well as a square one
+    t_1 = best_time(lambda: contact.steady_state(z0, dx, d[nd // 2], v, mat), repeat=5)
+    row(f"Fortran lane kernel, 1 x {nv} grid", t_1 / (n * nv) * 1e9, "ns/site update")
     # issue 4: the heated chain, consistency solves included (one per site
     # and velocity, shared by the 32 indentations)
     t_h = best_time(lambda: contact.steady_state(z0, dx, d, v, PAPER_MATERIAL), repeat=5)

@@ -41,3 +41,27 @@ void chain_scalar(int n, const double *z0, const double *slope, double dx,
         }
     }
 }
+
+/* The same loop with the SSE flush-to-zero and denormals-are-zero bits set,
+ * as the Fortran kernel runs: it shows how much of the speed-up comes from
+ * avoiding subnormal arithmetic and how much from the lane layout.  On
+ * processors without SSE control it is the plain loop. */
+#if defined(__SSE2__)
+#include <xmmintrin.h>
+#endif
+
+void chain_scalar_ftz(int n, const double *z0, const double *slope, double dx,
+                      int nd, const double *d, int nv, const double *v,
+                      double shear_modulus, double viscosity,
+                      double *fn, double *fxs, double *nc)
+{
+#if defined(__SSE2__)
+    unsigned int saved = _mm_getcsr();
+    _mm_setcsr(saved | 0x8040u); /* FTZ (bit 15) and DAZ (bit 6) */
+#endif
+    chain_scalar(n, z0, slope, dx, nd, d, nv, v, shear_modulus, viscosity,
+                 fn, fxs, nc);
+#if defined(__SSE2__)
+    _mm_setcsr(saved);
+#endif
+}

@@ -38,7 +38,7 @@ end subroutine surface_synthesize
 subroutine chain_grid(n, z0, dx, periodic, nd, d, nv, v, shear_modulus, &
                       viscosity, heat_coef, ambient, fn, fxs, nc, s2, &
                       xisum, ximax, status)
-    use pyfric_chain, only: forward_slopes, sweep_lanes, check_chain_args, site_rates
+    use pyfric_chain, only: steady_grid
     implicit none
     integer, intent(in) :: n, periodic, nd, nv, ambient
     double precision, intent(in) :: z0(n), dx, d(nd), v(nv)
@@ -47,31 +47,13 @@ subroutine chain_grid(n, z0, dx, periodic, nd, d, nv, v, shear_modulus, &
     double precision, intent(out) :: xisum(nd, nv), ximax(nd, nv)
     integer, intent(out) :: nc(nd, nv)
     integer, intent(out) :: status
-    double precision :: slope(n), ratio(n), decay(n), xi(n)
-    double precision :: ncd(nd), decay0
-    logical :: per
-    integer :: j
+    double precision :: ncd(nd, nv)
 !f2py threadsafe
 
-    fn = 0.0d0
-    fxs = 0.0d0
-    s2 = 0.0d0
-    xisum = 0.0d0
-    ximax = 0.0d0
-    nc = 0
-    call check_chain_args(n, nd * nv, dx, shear_modulus, viscosity, &
-                          heat_coef, status)
-    if (status /= 0) return
-    per = periodic /= 0
-    call forward_slopes(n, z0, dx, per, slope)
-    do j = 1, nv
-        call site_rates(n, slope, v(j), dx, shear_modulus, viscosity, &
-                        heat_coef, ambient /= 0, ratio, decay, xi, decay0)
-        call sweep_lanes(n, z0, slope, per, nd, d, 4.0d0 * shear_modulus * dx, &
-                         ratio, decay, xi, decay0, fn(:, j), fxs(:, j), &
-                         ncd, s2(:, j), xisum(:, j), ximax(:, j))
-        nc(:, j) = nint(ncd)
-    end do
+    call steady_grid(n, z0, dx, periodic /= 0, nd, d, nv, v, shear_modulus, &
+                     viscosity, heat_coef, ambient /= 0, fn, fxs, ncd, s2, &
+                     xisum, ximax, status)
+    nc = nint(ncd)
 end subroutine chain_grid
 
 !> One steady state (d, v) with the state of every site: compression w(n)
@@ -79,8 +61,7 @@ end subroutine chain_grid
 !> contact sites (0 elsewhere).  Arguments and status as chain_grid.
 subroutine chain_profile(n, z0, dx, periodic, d, v, shear_modulus, viscosity, &
                          heat_coef, ambient, w, f, contact, xi, status)
-    use pyfric_chain, only: forward_slopes, sweep_profile, check_chain_args, &
-                            site_rates
+    use pyfric_chain, only: steady_profile
     implicit none
     integer, intent(in) :: n, periodic, ambient
     double precision, intent(in) :: z0(n), dx, d, v, shear_modulus, viscosity
@@ -88,20 +69,11 @@ subroutine chain_profile(n, z0, dx, periodic, d, v, shear_modulus, viscosity, &
     double precision, intent(out) :: w(n), f(n), xi(n)
     integer, intent(out) :: contact(n)
     integer, intent(out) :: status
-    double precision :: slope(n), ratio(n), decay(n), decay0
+!f2py threadsafe
 
-    w = 0.0d0
-    f = 0.0d0
-    xi = 0.0d0
-    contact = 0
-    call check_chain_args(n, 1, dx, shear_modulus, viscosity, heat_coef, status)
-    if (status /= 0) return
-    call forward_slopes(n, z0, dx, periodic /= 0, slope)
-    call site_rates(n, slope, v, dx, shear_modulus, viscosity, heat_coef, &
-                    ambient /= 0, ratio, decay, xi, decay0)
-    call sweep_profile(n, z0, periodic /= 0, d, 4.0d0 * shear_modulus * dx, &
-                       ratio, decay, decay0, w, f, contact)
-    xi = xi * contact
+    call steady_profile(n, z0, dx, periodic /= 0, d, v, shear_modulus, &
+                        viscosity, heat_coef, ambient /= 0, w, f, contact, &
+                        xi, status)
 end subroutine chain_profile
 
 subroutine thermal_solve(n, phi, xi, status)

@@ -15,11 +15,30 @@
 !> and visits every site once, ending on it.  Non-periodic profiles (single
 !> asperities) take undeformed material in at the right end.
 !>
-!> Batching: the rates tau/dt and exp(-dt/tau) depend on the velocity (and,
-!> with heating, on the site) but not on the indentation, so one sweep
-!> carries one velocity and a vector of indentations -- the "lanes".  The
-!> lane loop is innermost and branch-free so it vectorises; memory is
-!> O(n + lanes).
+!> Batching: every (d, v) case is a "lane"; the lane loop is innermost and
+!> branch-free so it vectorises, and memory is O(n + lanes).  The profile
+!> and its slopes are first copied into visiting order, so the site loop
+!> reads them contiguously.
+!>   - Isothermal: the rates tau/dt and exp(-dt/tau) depend on the
+!>     velocity only, so each lane carries its own pair and the whole grid
+!>     is one list of lanes, swept LANE_BLOCK at a time with the block's
+!>     state in registers (sweep_isothermal).
+!>   - Heated: the rates depend on the site as well, so one sweep carries
+!>     one velocity and its indentations (sweep_lanes).
+!> Every lane runs the same arithmetic whatever its neighbours, so a case
+!> gives the same bits alone or in any grid.
+!>
+!> Forces are accumulated as f/k (metres) and multiplied by the spring
+!> constant k = 4 G dx once per lane: k > 0, so max(k t, 0) = k max(t, 0),
+!> and the multiplication leaves the lane loop.
+!>
+!> Subnormal numbers: a free compression decays geometrically and would
+!> pass through the subnormal range, where each operation costs ~100
+!> cycles on x86.  The drivers (steady_grid, steady_profile) therefore run
+!> with IEEE underflow set to flush-to-zero where the processor supports
+!> it; Fortran restores the caller's mode when they return.  A compression
+!> below 2.2e-308 m is zero for every purpose here, so no result changes;
+!> where the mode is not available the numbers are the same, only slower.
 !>
 !> Free relaxation with heating (MODEL.md section 4): each lane carries
 !> the decay factor it took at its last contact, decay(i) of that site.
@@ -29,20 +48,33 @@
 !> is then the same number.  No mode flag reaches the lane loop, which
 !> keeps it branch-free.
 module pyfric_chain
+    use, intrinsic :: ieee_arithmetic, only: ieee_support_underflow_control, &
+                                             ieee_set_underflow_mode
     use pyfric_kinds, only: dp
     use pyfric_thermal, only: solve_consistency
     implicit none
     private
-    ! Below these a compression (m) is zero and a decay factor is complete
-    ! relaxation; chosen so that W_FLUSH * DECAY_MIN stays a normal number.
-    real(dp), parameter :: W_FLUSH = 1.0e-200_dp
-    real(dp), parameter :: DECAY_MIN = 1.0e-100_dp
+    ! Lanes per block of the isothermal sweep: 32 doubles are four AVX-512
+    ! registers per quantity, and the six per-lane quantities (compression,
+    ! indentation, two rates, two force sums) plus two contact sums fill
+    ! the register file without spilling.  Measured on the 32 x 64
+    ! benchmark grid: 16 lanes 0.29 ns, 24 0.28, 32 0.27 per site update,
+    ! 8 lanes 2.1 (latency-bound).
+    integer, parameter :: LANE_BLOCK = 32
 
     public :: forward_slopes, deepest_site, sweep_order, rates_isothermal, &
-              sweep_lanes, sweep_profile, kelvin_step, check_chain_args, &
-              site_rates
+              sweep_lanes, sweep_isothermal, sweep_profile, kelvin_step, &
+              check_chain_args, site_rates, steady_grid, steady_profile, &
+              LANE_BLOCK
 
 contains
+
+    !> Spring constant of one site, k = 4 G dx (N/m; MODEL.md section 3,
+    !> the method of dimensionality reduction for an incompressible body).
+    elemental real(dp) function spring_constant(shear_modulus, dx) result(k)
+        real(dp), intent(in) :: shear_modulus, dx
+        k = 4.0_dp * shear_modulus * dx
+    end function spring_constant
 
     !> Forward slopes (z0(i+1) - z0(i))/dx.  Periodic: z0(n+1) = z0(1);
     !> otherwise the last site takes the backward difference.
@@ -92,35 +124,29 @@ contains
 
         ratio = eta * v / (shear_modulus * dx)
         decay = 0.0_dp
-        ! dt/tau > 230: relaxation is complete within one step.
+        ! dt/tau > 230: relaxation is complete within one step (the factor
+        ! would be below 1e-100).
         if (ratio > 1.0_dp / 230.0_dp) decay = exp(-1.0_dp / ratio)
-        if (decay < DECAY_MIN) decay = 0.0_dp
     end subroutine rates_isothermal
 
-    !> One site of one lane (eqs 13, 18).  ec is the lane's decay factor for
-    !> the free step; a contact replaces it by `decay`, the site's.
-    !> c is 1 in contact, 0 free.
+    !> One site of one lane (eqs 13, 18), the heated form.  ec is the
+    !> lane's decay factor for the free step; a contact replaces it by
+    !> `decay`, the site's.  p = f/k (m), c is 1 in contact, 0 free.
     !>
     !> The selections are written as blends c*a + (1-c)*b rather than with
     !> MERGE: gfortran 12 turns several MERGEs on one mask into control flow
     !> that stops the lane loop from vectorising.  For c in {0, 1} and finite
-    !> operands the blend is exact (1*a + 0*b = a to the last bit).
-    elemental subroutine kelvin_step(g, ratio, decay, kspring, w, ec, f, c)
-        real(dp), intent(in) :: g, ratio, decay, kspring
+    !> operands the blend is exact (1*a + 0*b = a to the last bit), so this
+    !> is the same arithmetic as the isothermal step in sweep_block.
+    elemental subroutine kelvin_step(g, ratio, decay, w, ec, p, c)
+        real(dp), intent(in) :: g, ratio, decay
         real(dp), intent(inout) :: w, ec
-        real(dp), intent(out) :: f, c
+        real(dp), intent(out) :: p, c
         real(dp) :: wf
 
         wf = w * ec
-        ! Flush compressions below W_FLUSH to zero.  With decay factors
-        ! either 0 or >= DECAY_MIN (see rates_isothermal) the product of a
-        ! kept compression and a decay factor is >= 1e-300, so no operation
-        ! ever makes a subnormal number -- each of which costs ~100 cycles
-        ! on x86 and made the kernel 10x slower.  No interference is within
-        ! 1e-200 m of zero, so no contact decision changes.
-        wf = wf * merge(1.0_dp, 0.0_dp, wf >= W_FLUSH)
         c = merge(1.0_dp, 0.0_dp, g > wf)
-        f = c * max(kspring * (g + ratio * (g - w)), 0.0_dp)
+        p = c * max(g + ratio * (g - w), 0.0_dp)
         w = c * g + (1.0_dp - c) * wf
         ec = c * decay + (1.0_dp - c) * ec
     end subroutine kelvin_step
@@ -141,103 +167,145 @@ contains
         end if
     end subroutine start_state
 
-    !> Steady state for one velocity and nd indentations (lanes).
+    !> Isothermal steady state of LANE_BLOCK lanes, lane l with indentation
+    !> d(l), tau/dt ratio(l) and decay factor decay(l).  zs, ss: profile
+    !> and forward slopes in visiting order (the deepest site last).
+    !> Outputs per lane: ps = sum f/k, pxs = sum (f/k)*slope (signed),
+    !> nc = number of contact sites, s2 = sum of slope**2 over them.
     !>
-    !> ratio(i), xi(i): tau/dt and the dimensionless temperature rise at
-    !> site i when it is in contact; decay(i): the decay factor a lane takes
-    !> from a contact at site i; decay0: that of material that has not
-    !> touched (ambient viscosity).
-    !> Outputs per lane: fn = sum f, fxs = sum f*slope (signed), nc = number
-    !> of contact sites, s2 = sum of slope**2 over contact sites, xisum and
-    !> ximax = sum and max of xi over contact sites.
-    pure subroutine sweep_lanes(n, z0, slope, periodic, nd, d, kspring, &
-                                ratio, decay, xi, decay0, &
-                                fn, fxs, nc, s2, xisum, ximax)
+    !> The fixed block size lets the compiler keep all eight per-lane
+    !> quantities in vector registers for the whole sweep; with a run-time
+    !> lane count they went through memory on every site (0.53 ns per site
+    !> update instead of 0.27).  The step is kelvin_step with ec = decay,
+    !> written with MERGE, which -fno-trapping-math turns into masked moves.
+    pure subroutine sweep_block(n, zs, ss, periodic, d, ratio, decay, &
+                                ps, pxs, nc, s2)
+        integer, intent(in) :: n
+        real(dp), intent(in) :: zs(n), ss(n)
+        logical, intent(in) :: periodic
+        real(dp), intent(in) :: d(LANE_BLOCK), ratio(LANE_BLOCK), decay(LANE_BLOCK)
+        real(dp), intent(out) :: ps(LANE_BLOCK), pxs(LANE_BLOCK)
+        real(dp), intent(out) :: nc(LANE_BLOCK), s2(LANE_BLOCK)
+        real(dp) :: w(LANE_BLOCK), ec(LANE_BLOCK), g, wf, p, c, zi, si, si2
+        integer :: step, l
+
+        ps = 0.0_dp
+        pxs = 0.0_dp
+        nc = 0.0_dp
+        s2 = 0.0_dp
+        call start_state(periodic, d - zs(n), decay, decay, w, ec)
+        do step = 1, n
+            zi = zs(step)
+            si = ss(step)
+            si2 = si * si
+            do l = 1, LANE_BLOCK
+                g = d(l) - zi
+                wf = w(l) * decay(l)
+                p = merge(max(g + ratio(l) * (g - w(l)), 0.0_dp), 0.0_dp, g > wf)
+                c = merge(1.0_dp, 0.0_dp, g > wf)
+                w(l) = merge(g, wf, g > wf)
+                ps(l) = ps(l) + p
+                pxs(l) = pxs(l) + p * si
+                nc(l) = nc(l) + c
+                s2(l) = s2(l) + c * si2
+            end do
+        end do
+    end subroutine sweep_block
+
+    !> Isothermal steady states of nl lanes (see sweep_block), LANE_BLOCK
+    !> at a time.  The last, partial block is filled with copies of its
+    !> first lane, whose results are discarded; lanes never interact, so
+    !> the padding changes no bit of the others.
+    pure subroutine sweep_isothermal(n, zs, ss, periodic, nl, d, ratio, decay, &
+                                     ps, pxs, nc, s2)
+        integer, intent(in) :: n, nl
+        real(dp), intent(in) :: zs(n), ss(n), d(nl), ratio(nl), decay(nl)
+        logical, intent(in) :: periodic
+        real(dp), intent(out) :: ps(nl), pxs(nl), nc(nl), s2(nl)
+        real(dp), dimension(LANE_BLOCK) :: bd, br, be, bps, bpxs, bnc, bs2
+        integer :: first, last, m
+
+        do first = 1, nl, LANE_BLOCK
+            last = min(first + LANE_BLOCK - 1, nl)
+            m = last - first + 1
+            bd = d(first)
+            br = ratio(first)
+            be = decay(first)
+            bd(1:m) = d(first:last)
+            br(1:m) = ratio(first:last)
+            be(1:m) = decay(first:last)
+            call sweep_block(n, zs, ss, periodic, bd, br, be, bps, bpxs, bnc, bs2)
+            ps(first:last) = bps(1:m)
+            pxs(first:last) = bpxs(1:m)
+            nc(first:last) = bnc(1:m)
+            s2(first:last) = bs2(1:m)
+        end do
+    end subroutine sweep_isothermal
+
+    !> Heated steady state for one velocity and nd indentations (lanes).
+    !>
+    !> zs, ss: profile and slopes in visiting order; ratio(i), xi(i): tau/dt
+    !> and the dimensionless temperature rise at the i-th visited site when
+    !> it is in contact; decay(i): the decay factor a lane takes from a
+    !> contact there; decay0: that of material that has not touched
+    !> (ambient viscosity).
+    !> Outputs per lane: ps, pxs, nc, s2 as sweep_block; xisum and ximax =
+    !> sum and max of xi over contact sites.
+    pure subroutine sweep_lanes(n, zs, ss, periodic, nd, d, ratio, decay, xi, &
+                                decay0, ps, pxs, nc, s2, xisum, ximax)
         integer, intent(in) :: n, nd
-        real(dp), intent(in) :: z0(n), slope(n), d(nd), kspring
+        real(dp), intent(in) :: zs(n), ss(n), d(nd)
         real(dp), intent(in) :: ratio(n), decay(n), xi(n), decay0
         logical, intent(in) :: periodic
-        real(dp), intent(out) :: fn(nd), fxs(nd), nc(nd), s2(nd)
+        real(dp), intent(out) :: ps(nd), pxs(nd), nc(nd), s2(nd)
         real(dp), intent(out) :: xisum(nd), ximax(nd)
-        real(dp) :: w(nd), ec(nd), f, c, g, wf
-        integer :: order(n), step, i, i0, l
+        real(dp) :: w(nd), ec(nd), p, c
+        integer :: step, l
 
-        fn = 0.0_dp
-        fxs = 0.0_dp
+        ps = 0.0_dp
+        pxs = 0.0_dp
         nc = 0.0_dp
         s2 = 0.0_dp
         xisum = 0.0_dp
         ximax = 0.0_dp
-        call sweep_order(n, z0, periodic, order)
-        i0 = order(n)
-        call start_state(periodic, d - z0(i0), decay(i0), decay0, w, ec)
-        if (all(xi == 0.0_dp) .and. all(decay == decay0)) then
-            ! No heating: every lane keeps decay0 and xi = 0, so the step
-            ! needs neither the carried decay factor nor the xi sums.  This
-            ! is kelvin_step written out with MERGE, which (with
-            ! -fno-trapping-math) vectorises to masked moves and halves the
-            ! cost of the common isothermal case.  Both forms are exact
-            ! selections of the same arithmetic, so they agree to the bit
-            ! (tests/test_heated.py compares them).
-            do step = 1, n
-                i = order(step)
-                do l = 1, nd
-                    g = d(l) - z0(i)
-                    wf = w(l) * decay0
-                    wf = merge(wf, 0.0_dp, wf >= W_FLUSH)
-                    f = merge(max(kspring * (g + ratio(i) * (g - w(l))), 0.0_dp), &
-                              0.0_dp, g > wf)
-                    c = merge(1.0_dp, 0.0_dp, g > wf)
-                    w(l) = merge(g, wf, g > wf)
-                    fn(l) = fn(l) + f
-                    fxs(l) = fxs(l) + f * slope(i)
-                    nc(l) = nc(l) + c
-                    s2(l) = s2(l) + c * slope(i)**2
-                end do
-            end do
-            return
-        end if
+        call start_state(periodic, d - zs(n), decay(n), decay0, w, ec)
         do step = 1, n
-            i = order(step)
             do l = 1, nd
-                call kelvin_step(d(l) - z0(i), ratio(i), decay(i), kspring, &
-                                 w(l), ec(l), f, c)
-                fn(l) = fn(l) + f
-                fxs(l) = fxs(l) + f * slope(i)
+                call kelvin_step(d(l) - zs(step), ratio(step), decay(step), &
+                                 w(l), ec(l), p, c)
+                ps(l) = ps(l) + p
+                pxs(l) = pxs(l) + p * ss(step)
                 nc(l) = nc(l) + c
-                s2(l) = s2(l) + c * slope(i)**2
-                xisum(l) = xisum(l) + c * xi(i)
-                ximax(l) = max(ximax(l), c * xi(i))
+                s2(l) = s2(l) + c * (ss(step) * ss(step))
+                xisum(l) = xisum(l) + c * xi(step)
+                ximax(l) = max(ximax(l), c * xi(step))
             end do
         end do
     end subroutine sweep_lanes
 
-    !> One case (indentation d), keeping the state of every site: the
-    !> deformed surface u(i) = d - w(i) relative to the rigid reference,
-    !> reported as w(i), the force f(i) and the contact flag (1 or 0).
-    pure subroutine sweep_profile(n, z0, periodic, d, kspring, ratio, decay, &
-                                  decay0, w, f, contact)
+    !> One case (indentation d), keeping the state of every site, all in
+    !> visiting order: compression w(i) (the deformed surface is d - w
+    !> relative to the rigid reference), p(i) = f/k and the contact flag.
+    pure subroutine sweep_profile(n, zs, periodic, d, ratio, decay, decay0, &
+                                  w, p, contact)
         integer, intent(in) :: n
-        real(dp), intent(in) :: z0(n), d, kspring, ratio(n), decay(n), decay0
+        real(dp), intent(in) :: zs(n), d, ratio(n), decay(n), decay0
         logical, intent(in) :: periodic
-        real(dp), intent(out) :: w(n), f(n)
+        real(dp), intent(out) :: w(n), p(n)
         integer, intent(out) :: contact(n)
         real(dp) :: wl, ec, c
-        integer :: order(n), step, i, i0
+        integer :: step
 
-        call sweep_order(n, z0, periodic, order)
-        i0 = order(n)
-        call start_state(periodic, d - z0(i0), decay(i0), decay0, wl, ec)
+        call start_state(periodic, d - zs(n), decay(n), decay0, wl, ec)
         do step = 1, n
-            i = order(step)
-            call kelvin_step(d - z0(i), ratio(i), decay(i), kspring, &
-                             wl, ec, f(i), c)
-            w(i) = wl
-            contact(i) = nint(c)
+            call kelvin_step(d - zs(step), ratio(step), decay(step), &
+                             wl, ec, p(step), c)
+            w(step) = wl
+            contact(step) = nint(c)
         end do
     end subroutine sweep_profile
 
-    !> Status for the chain wrappers: 1 bad sizes, 2 bad parameters, else 0.
+    !> Status for the chain drivers: 1 bad sizes, 2 bad parameters, else 0.
     pure subroutine check_chain_args(n, cases, dx, shear_modulus, &
                                      viscosity, heat_coef, status)
         integer, intent(in) :: n, cases
@@ -253,19 +321,24 @@ contains
         end if
     end subroutine check_chain_args
 
-    !> Per-site rates for one velocity (MODEL.md section 4).  Without heating
-    !> every site has the ambient tau/dt and decay factor and xi = 0.  With
-    !> heating, a contact site of slope s has xi = W(heat_coef v^2 s^2) and
-    !> eta = eta0 exp(-xi); the decay factor a lane takes from it is that
-    !> site's ("carried") or the ambient one ("ambient").  The solves happen
-    !> once per velocity and serve every indentation of the batch.
+    !> Per-site rates for one velocity (MODEL.md section 4), for the sites
+    !> whose forward slopes are `slope` (in any order; the outputs follow
+    !> it).  Without heating every site has the ambient tau/dt and decay
+    !> factor and xi = 0.  With heating, a contact site of slope s has
+    !> xi = W(heat_coef v^2 s^2) and eta = eta0 exp(-xi); the decay factor
+    !> a lane takes from it is that site's ("carried") or the ambient one
+    !> ("ambient").  The solves happen once per velocity and serve every
+    !> indentation of the batch.  heated is false when the result is the
+    !> isothermal model exactly.
     pure subroutine site_rates(n, slope, v, dx, shear_modulus, viscosity, &
-                               heat_coef, ambient, ratio, decay, xi, decay0)
+                               heat_coef, ambient, ratio, decay, xi, decay0, &
+                               heated)
         integer, intent(in) :: n
         real(dp), intent(in) :: slope(n), v, dx, shear_modulus, viscosity
         real(dp), intent(in) :: heat_coef
         logical, intent(in) :: ambient
         real(dp), intent(out) :: ratio(n), decay(n), xi(n), decay0
+        logical, intent(out) :: heated
         real(dp) :: r0
         integer :: st
 
@@ -280,11 +353,124 @@ contains
             ! give the isothermal numbers exactly.
             where (ratio == r0) decay = decay0
             if (ambient) decay = decay0
+            heated = any(xi /= 0.0_dp) .or. any(decay /= decay0)
         else
             xi = 0.0_dp
             ratio = r0
             decay = decay0
+            heated = .false.
         end if
     end subroutine site_rates
+
+    !> Steady states for the grid d(nd) x v(nv) on one profile (the
+    !> computation behind pyfric._kernels.chain_grid, whose comment
+    !> describes the arguments).  Velocities whose rates are isothermal
+    !> join one list of lanes for sweep_isothermal; heated ones are swept
+    !> one at a time.
+    subroutine steady_grid(n, z0, dx, periodic, nd, d, nv, v, shear_modulus, &
+                           viscosity, heat_coef, ambient, fn, fxs, nc, s2, &
+                           xisum, ximax, status)
+        integer, intent(in) :: n, nd, nv
+        real(dp), intent(in) :: z0(n), dx, d(nd), v(nv)
+        real(dp), intent(in) :: shear_modulus, viscosity, heat_coef
+        logical, intent(in) :: periodic, ambient
+        real(dp), intent(out) :: fn(nd, nv), fxs(nd, nv), nc(nd, nv)
+        real(dp), intent(out) :: s2(nd, nv), xisum(nd, nv), ximax(nd, nv)
+        integer, intent(out) :: status
+        real(dp) :: slope(n), zs(n), ss(n), ratio(n), decay(n), xi(n)
+        real(dp) :: r0, decay0
+        real(dp), allocatable :: ld(:), lr(:), le(:), lps(:), lpxs(:), lnc(:), ls2(:)
+        integer :: order(n), iso(nv), niso, j, m
+        logical :: heated
+
+        fn = 0.0_dp
+        fxs = 0.0_dp
+        nc = 0.0_dp
+        s2 = 0.0_dp
+        xisum = 0.0_dp
+        ximax = 0.0_dp
+        call check_chain_args(n, nd * nv, dx, shear_modulus, viscosity, &
+                              heat_coef, status)
+        if (status /= 0) return
+        if (ieee_support_underflow_control(dx)) &
+            call ieee_set_underflow_mode(gradual=.false.)
+        call forward_slopes(n, z0, dx, periodic, slope)
+        call sweep_order(n, z0, periodic, order)
+        zs = z0(order)
+        ss = slope(order)
+
+        niso = 0
+        allocate(ld(nd * nv), lr(nd * nv), le(nd * nv))
+        do j = 1, nv
+            ! Only a heated velocity needs rates per site; skipping them
+            ! otherwise keeps the cost of a velocity O(nd), not O(n).
+            call rates_isothermal(v(j), dx, shear_modulus, viscosity, r0, decay0)
+            heated = .false.
+            if (heat_coef > 0.0_dp .and. v(j) > 0.0_dp) &
+                call site_rates(n, ss, v(j), dx, shear_modulus, viscosity, &
+                                heat_coef, ambient, ratio, decay, xi, decay0, heated)
+            if (heated) then
+                call sweep_lanes(n, zs, ss, periodic, nd, d, ratio, decay, xi, &
+                                 decay0, fn(:, j), fxs(:, j), nc(:, j), &
+                                 s2(:, j), xisum(:, j), ximax(:, j))
+            else
+                niso = niso + 1
+                iso(niso) = j
+                ld(nd * (niso - 1) + 1:nd * niso) = d
+                lr(nd * (niso - 1) + 1:nd * niso) = r0
+                le(nd * (niso - 1) + 1:nd * niso) = decay0
+            end if
+        end do
+        m = nd * niso
+        allocate(lps(m), lpxs(m), lnc(m), ls2(m))
+        call sweep_isothermal(n, zs, ss, periodic, m, ld(1:m), lr(1:m), le(1:m), &
+                              lps, lpxs, lnc, ls2)
+        do j = 1, niso
+            fn(:, iso(j)) = lps(nd * (j - 1) + 1:nd * j)
+            fxs(:, iso(j)) = lpxs(nd * (j - 1) + 1:nd * j)
+            nc(:, iso(j)) = lnc(nd * (j - 1) + 1:nd * j)
+            s2(:, iso(j)) = ls2(nd * (j - 1) + 1:nd * j)
+        end do
+        fn = spring_constant(shear_modulus, dx) * fn
+        fxs = spring_constant(shear_modulus, dx) * fxs
+    end subroutine steady_grid
+
+    !> One steady state (d, v) with the state of every site (the
+    !> computation behind pyfric._kernels.chain_profile): compression w(n)
+    !> (m), force f(n) (N), contact flag contact(n), xi(n) = alpha dT at
+    !> contact sites (0 elsewhere), all indexed by site.
+    subroutine steady_profile(n, z0, dx, periodic, d, v, shear_modulus, &
+                              viscosity, heat_coef, ambient, w, f, contact, &
+                              xi, status)
+        integer, intent(in) :: n
+        real(dp), intent(in) :: z0(n), dx, d, v, shear_modulus, viscosity
+        real(dp), intent(in) :: heat_coef
+        logical, intent(in) :: periodic, ambient
+        real(dp), intent(out) :: w(n), f(n), xi(n)
+        integer, intent(out) :: contact(n)
+        integer, intent(out) :: status
+        real(dp) :: slope(n), ratio(n), decay(n), xs(n), ws(n), ps(n), decay0
+        integer :: order(n), cs(n)
+        logical :: heated
+
+        w = 0.0_dp
+        f = 0.0_dp
+        xi = 0.0_dp
+        contact = 0
+        call check_chain_args(n, 1, dx, shear_modulus, viscosity, heat_coef, status)
+        if (status /= 0) return
+        if (ieee_support_underflow_control(dx)) &
+            call ieee_set_underflow_mode(gradual=.false.)
+        call forward_slopes(n, z0, dx, periodic, slope)
+        call sweep_order(n, z0, periodic, order)
+        call site_rates(n, slope(order), v, dx, shear_modulus, viscosity, &
+                        heat_coef, ambient, ratio, decay, xs, decay0, heated)
+        call sweep_profile(n, z0(order), periodic, d, ratio, decay, decay0, &
+                           ws, ps, cs)
+        w(order) = ws
+        f(order) = spring_constant(shear_modulus, dx) * ps
+        contact(order) = cs
+        xi(order) = xs * cs
+    end subroutine steady_profile
 
 end module pyfric_chain

@@ -148,17 +148,33 @@ def test_no_contact_and_elastic_limit(rough):
 
 
 def test_grid_shapes_and_batch_independence(rough):
+    # 7 x 11 = 77 cases: two full blocks of the isothermal sweep and a
+    # partial one; every case must give the same bits alone and in the grid
     z0 = rough[3]
-    d = np.linspace(0, 2e-6, 5)
-    v = np.logspace(-5, 1, 6)
+    d = np.linspace(0, 2e-6, 7)
+    v = np.concatenate([[0.0], np.logspace(-5, 1, 10)])
     full = contact.steady_state(z0, DX, d, v, MAT)
-    assert full.mu.shape == (5, 6)
-    for a in range(5):
-        for b in range(6):
+    assert full.mu.shape == (7, 11)
+    for a in range(7):
+        for b in range(11):
             one = contact.steady_state(z0, DX, d[a], v[b], MAT)
             assert one.mu.shape == (1, 1)
             assert one.normal_force[0, 0] == full.normal_force[a, b]
             assert one.tangential_force[0, 0] == full.tangential_force[a, b]
+            assert one.contact_count[0, 0] == full.contact_count[a, b]
+    # and in any order of the lanes
+    rev = contact.steady_state(z0, DX, d[::-1], v[::-1], MAT)
+    assert np.array_equal(rev.normal_force[::-1, ::-1], full.normal_force)
+
+
+def test_callers_floating_point_mode_is_kept(rough):
+    # the chain runs with flush-to-zero; the caller's gradual underflow
+    # must be back when it returns
+    tiny = np.array([np.finfo(float).tiny])
+    contact.steady_state(rough[0], DX, [1e-7, 1e-6], [1e-3, 1.0], MAT)
+    contact.steady_profile(rough[0], DX, 1e-6, 1.0, MAT)
+    assert (tiny / 4)[0] > 0
+    assert (np.array([5e-324]) * 1.0)[0] > 0
 
 
 def test_measured_profile_works():

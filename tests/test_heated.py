@@ -44,6 +44,23 @@ def test_no_heating_is_the_isothermal_model(rough):
         assert np.array_equal(res.contact_count, iso.contact_count)
 
 
+def test_heated_grid_is_batch_independent(rough):
+    # v = 0 has no heating and goes to the isothermal lanes; the others are
+    # swept one velocity at a time: each case must equal itself alone
+    z0 = rough[1]
+    d = np.array([0.1e-6, 0.5e-6, 2e-6])
+    v = np.array([0.0, 1e-3, 0.1, 10.0])
+    full = contact.steady_state(z0, DX, d, v, PAPER_MATERIAL)
+    for a in range(d.size):
+        for b in range(v.size):
+            one = contact.steady_state(z0, DX, d[a], v[b], PAPER_MATERIAL)
+            assert one.normal_force[0, 0] == full.normal_force[a, b]
+            assert one.tangential_force[0, 0] == full.tangential_force[a, b]
+            assert one.max_temperature_rise[0, 0] == full.max_temperature_rise[a, b]
+    assert np.all(full.max_temperature_rise[:, 0] == 0)
+    assert np.all(full.max_temperature_rise[:, 1:] > 0)
+
+
 @pytest.mark.parametrize("chi", [0.1, 1.0])
 def test_heated_cone_follows_eq52_and_eq54(chi):
     mat = cone_material(chi)
