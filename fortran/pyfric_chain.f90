@@ -62,10 +62,8 @@ module pyfric_chain
     ! 8 lanes 2.1 (latency-bound).
     integer, parameter :: LANE_BLOCK = 32
 
-    public :: forward_slopes, deepest_site, sweep_order, rates_isothermal, &
-              sweep_lanes, sweep_isothermal, sweep_profile, kelvin_step, &
-              check_chain_args, site_rates, steady_grid, steady_profile, &
-              LANE_BLOCK
+    ! The drivers behind pyfric._kernels; everything else is their detail.
+    public :: steady_grid, steady_profile
 
 contains
 
