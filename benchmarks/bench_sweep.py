@@ -5,7 +5,10 @@ H in 0.1 .. 0.9 (step 0.1) x 200 realizations x N = 5000 sites x a
 (Fig 12 is the isothermal model).  Each timing is one call of
 pyfric.sweep, end to end: pool start-up, surface synthesis, chain,
 reduction and Dataset assembly.  "1 worker" runs in-process (the default
-for workers=1); "2 workers" is the default local process pool.
+for workers=1); "2 workers" is the default local process pool.  Both are
+warmed up first with a small sweep: imports and the FFTW plan for one, and
+for the other the forkserver, which starts once per Python session (its
+cost is printed as a row of its own).
 Targets (issue 5): the sweep under 20 s, speed-up >= 1.7.
 """
 
@@ -56,11 +59,13 @@ def main():
     print("Sweep: paper Fig 12 (H 0.1..0.9, 200 realizations, N = 5000, "
           "20 x 40 dbar x vH, isothermal)")
     _run(1, realizations=2)  # warm-up: imports, FFTW plan
+    t_server, _ = _run(2, realizations=2)  # warm-up: the forkserver
     t1, ds1 = _run(1)
     t2, ds2 = _run(2)
     updates = ds1.sizes["hurst"] * ds1.sizes["realization"] * 20 * 40 * 5000
     row("1 worker (in-process), wall time", t1, "s")
     row("2 workers (process pool), wall time", t2, "s")
+    row("first pool of a session (forkserver start), tiny sweep", t_server, "s")
     row("speed-up 2 workers / 1 worker", t1 / t2, "x")
     row("site updates per second, 2 workers", updates / t2, "1/s")
     row("machine ceiling: bare kernel, 2 processes / 1", _machine_speedup(), "x")
