@@ -71,7 +71,7 @@ def main():
     row("machine ceiling: bare kernel, 2 processes / 1", _machine_speedup(), "x")
     row("identical Datasets (1 = yes)", float(ds1.identical(ds2)), "")
     peak = (ds2.mu_mean / ds2.gradz).max(dim=("dbar", "v_h"))
-    print("  max mu/gradz per H (MODEL.md: 1.37-1.45): "
+    print("  max mu/gradz per H (docs/model.md §3: 1.37-1.45): "
           + " ".join(f"{h:.1f}:{p:.3f}" for h, p in zip(HURST, peak.values)))
     print(f"  ({os.cpu_count()} cores; targets: 2-worker sweep < 20 s, speed-up >= 1.7)")
 

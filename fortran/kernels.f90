@@ -25,7 +25,7 @@ subroutine surface_synthesize(n, m, nr, hurst, rms_height, phases, z, status)
 end subroutine surface_synthesize
 
 !> Steady states of the Kelvin chain on one profile for a grid of
-!> indentations d(nd) x velocities v(nv) (MODEL.md sections 3 and 4).
+!> indentations d(nd) x velocities v(nv) (docs/model.md sections 3 and 4).
 !> periodic: 1 periodic profile, 0 single asperity (material enters at the
 !> right end).  heat_coef = 2 alpha eta0 / lambda (s^2/m^2), 0 for no
 !> heating: phi = heat_coef v^2 s^2 at a site of forward slope s.

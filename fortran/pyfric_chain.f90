@@ -1,5 +1,5 @@
 !> Steady sliding of a chain of Kelvin elements over a rigid profile
-!> (paper eqs 10-23; MODEL.md section 3 is the specification).
+!> (paper eqs 10-23; docs/model.md section 3 is the specification).
 !>
 !> Conventions: z0(i) rigid profile, g = d - z0(i) the interference,
 !> w(i) >= 0 the elastomer's compression; material moves from site i+1 to
@@ -40,7 +40,7 @@
 !> below 2.2e-308 m is zero for every purpose here, so no result changes;
 !> where the mode is not available the numbers are the same, only slower.
 !>
-!> Free relaxation with heating (MODEL.md section 4): each lane carries
+!> Free relaxation with heating (docs/model.md section 4): each lane carries
 !> the decay factor it took at its last contact, decay(i) of that site.
 !> The caller decides what that is: the site's own heated value
 !> ("carried") or the ambient one for every site ("ambient").  Without
@@ -67,7 +67,7 @@ module pyfric_chain
 
 contains
 
-    !> Spring constant of one site, k = 4 G dx (N/m; MODEL.md section 3,
+    !> Spring constant of one site, k = 4 G dx (N/m; docs/model.md section 3,
     !> the method of dimensionality reduction for an incompressible body).
     elemental real(dp) function spring_constant(shear_modulus, dx) result(k)
         real(dp), intent(in) :: shear_modulus, dx
@@ -319,7 +319,7 @@ contains
         end if
     end subroutine check_chain_args
 
-    !> Per-site rates for one velocity (MODEL.md section 4), for the sites
+    !> Per-site rates for one velocity (docs/model.md section 4), for the sites
     !> whose forward slopes are `slope` (in any order; the outputs follow
     !> it).  Without heating every site has the ambient tau/dt and decay
     !> factor and xi = 0.  With heating, a contact site of slope s has

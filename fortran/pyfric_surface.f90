@@ -1,4 +1,4 @@
-!> Self-affine random profiles by inverse real FFT (MODEL.md section 2).
+!> Self-affine random profiles by inverse real FFT (docs/model.md section 2).
 !>
 !> Amplitudes |B_k| = q_k**(-H-1/2) for k = 1 .. n/2 (eq 2, 7; the strength
 !> c0 drops out because every realization is rescaled to RMS exactly h),

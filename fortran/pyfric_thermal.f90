@@ -1,4 +1,4 @@
-!> The temperature consistency equation (MODEL.md section 4; paper eqs 31,
+!> The temperature consistency equation (docs/model.md section 4; paper eqs 31,
 !> 48-50, 68):
 !>
 !>     xi = phi * exp(-xi),   phi >= 0,

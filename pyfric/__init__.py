@@ -3,7 +3,7 @@
 Reproduces and extends "Friction between a temperature dependent
 viscoelastic body and a rough surface" (method of dimensionality
 reduction, thermally activated viscosity).  Equation numbers in docstrings
-are the paper's; MODEL.md fixes what the paper leaves open.
+are the paper's; docs/model.md fixes what the paper leaves open.
 
 Modules
 -------

@@ -1,6 +1,6 @@
 """Steady sliding of the Kelvin chain over a rigid profile (eqs 10-23).
 
-MODEL.md section 3 is the specification: the exact one-pass steady state
+docs/model.md section 3 is the specification: the exact one-pass steady state
 on a periodic profile (no iteration, no transient), and the single-asperity
 mode in which undeformed material enters at the right end.
 """
@@ -50,7 +50,7 @@ class SteadyState:
         there is no contact.
     mean_temperature_rise, max_temperature_rise : ndarray
         Mean and maximum over contact sites of dT = xi/alpha in K (eq 31,
-        MODEL.md section 4); NaN where there is no contact; 0 for a
+        docs/model.md section 4); NaN where there is no contact; 0 for a
         material without heating.
     heating : str
         "none", "carried" or "ambient": the thermal model used.
@@ -167,7 +167,7 @@ def steady_state(
         single asperity; undeformed material enters at the right end (the
         domain must extend past the contact).
     heating : None, "carried" or "ambient"
-        Free relaxation of heated material (MODEL.md section 4): "carried"
+        Free relaxation of heated material (docs/model.md section 4): "carried"
         (the default for a heated material) keeps the viscosity of the last
         contact while the element relaxes freely; "ambient" relaxes at
         eta0.  At a contact site of forward slope s the viscosity is

@@ -1,6 +1,6 @@
 """The elastomer: a Kelvin chain with a thermally activated viscosity.
 
-MODEL.md section 1 lists the symbols and the paper's parameter set,
+docs/model.md section 1 lists the symbols and the paper's parameter set,
 section 4 the thermal model.  All quantities are SI.
 """
 
@@ -66,7 +66,7 @@ class Material:
         ``alpha = ln 2 / halving_dT`` (default 30 K, the paper's "30 K
         halves the viscosity"), or, when ``activation_energy`` U0 (J) is
         given, ``alpha = U0 / (kB T0^2)`` (eq 25).  Note that the paper's
-        7.62 kB T0 does not give 30 K at 300 K (MODEL.md section 5).
+        7.62 kB T0 does not give 30 K at 300 K (docs/model.md section 5).
         """
         from . import thermal
 
@@ -123,7 +123,7 @@ class Material:
 
 
 #: The paper's elastomer (section 3.3): G = 10 MPa, eta0 = 1e4 Pa s,
-#: lambda = 0.013 W/(m K), alpha = ln 2 / 30 K (MODEL.md section 5).
+#: lambda = 0.013 W/(m K), alpha = ln 2 / 30 K (docs/model.md section 5).
 PAPER_MATERIAL = Material(
     shear_modulus=10e6,
     viscosity=1e4,

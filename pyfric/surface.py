@@ -1,4 +1,4 @@
-"""Self-affine random rough profiles (paper section 2.1-2.2, MODEL.md section 2).
+"""Self-affine random rough profiles (paper section 2.1-2.2, docs/model.md section 2).
 
 A profile of ``n`` sites over a periodic length ``L`` (spacing
 ``dx = L/n``) is synthesised in Fortran by an inverse real FFT (FFTW) of
@@ -159,7 +159,7 @@ def self_affine(
     seed=None,
     first_realization=0,
 ) -> np.ndarray:
-    """Random self-affine periodic profiles (eqs 2, 6-9; MODEL.md section 2).
+    """Random self-affine periodic profiles (eqs 2, 6-9; docs/model.md section 2).
 
     Parameters
     ----------
@@ -240,7 +240,7 @@ def rms_slope_exact(n, length, rms_height, hurst) -> float:
 
         gradz**2 = (h/dx)**2 * sum_k P_k 4 sin(pi k/n)**2 / sum_k P_k
 
-    with P_k the power of coefficient k.  This is the value MODEL.md calls
+    with P_k the power of coefficient k.  This is the value docs/model.md section 2 calls
     the ensemble gradz (0.00330 for the paper's parameters at H = 0.7).
     """
     n, length, rms_height, hurst = _check_surface_args(n, length, rms_height, hurst)

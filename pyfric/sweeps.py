@@ -1,13 +1,13 @@
 """Parameter sweeps at scale: labelled, resumable, parallel (issue 5).
 
-:func:`sweep` runs the steady state of the Kelvin chain (MODEL.md section 3)
+:func:`sweep` runs the steady state of the Kelvin chain (docs/model.md section 3)
 over a grid Hurst exponent x indentation x velocity x realization and
 returns an :class:`xarray.Dataset` with every per-realization result and the
 ensemble mean and standard error over realizations.
 
 * Axes are either SI (``indentation`` d in m, ``velocity`` v0 in m/s) or
   dimensionless (``dbar = d/h``, ``v_h = eta0 v0 gradz / (G h)``).
-  Dimensionless axes convert through the *ensemble* gradz of MODEL.md
+  Dimensionless axes convert through the *ensemble* gradz of docs/model.md
   section 2, :func:`pyfric.surface.rms_slope_exact`, one value per Hurst
   exponent, so every realization of one H sits on the same SI grid.
 * The work is cut into chunks, one Hurst value x a block of realizations,
@@ -64,7 +64,7 @@ _OUTPUTS = {
     "gradz_cont": ("contact_rms_slope", "1",
                    "RMS slope over contact sites (eq 23); NaN without contact"),
 }
-#: Added when the material heats (MODEL.md section 4).
+#: Added when the material heats (docs/model.md section 4).
 _HEATED_OUTPUTS = {
     "mean_dT": ("mean_temperature_rise", "K",
                 "mean flash temperature rise over contact sites; NaN without contact"),
@@ -405,7 +405,7 @@ def sweep(
         Default :data:`pyfric.PAPER_MATERIAL` (which heats).  Pass
         ``Material(10e6, 1e4)`` for the isothermal model.
     heating : None, "carried" or "ambient"
-        Free relaxation of heated material (MODEL.md section 4); ignored
+        Free relaxation of heated material (docs/model.md section 4); ignored
         without heating.  None means "carried".
     n, length, rms_height : int, float, float
         Surface: N sites (>= 4), L in m (> 0), RMS height h in m (> 0).
@@ -609,8 +609,8 @@ def _dataset(spec: _Spec, full: dict, chunk_size: int):
         "material_has_heating": int(m.has_heating),
         "chi": m.chi(spec.rms_height),
         "sweep_hash": spec.digest(),
-        "surface_model": "MODEL.md section 2 (random phases, rescaled to RMS h)",
-        "chain_model": "MODEL.md section 3 (exact one-pass periodic steady state)",
+        "surface_model": "docs/model.md section 2 (random phases, rescaled to RMS h)",
+        "chain_model": "docs/model.md section 3 (exact one-pass periodic steady state)",
     }
     return xr.Dataset(data_vars=data, coords=coords, attrs=attrs)
 

@@ -1,6 +1,6 @@
 """Thermally activated viscosity: the consistency equation and the heated cone.
 
-Paper sections 2.5, 3.1 (eqs 47-54) and 3.6 (eqs 65-69); MODEL.md section 4.
+Paper sections 2.5, 3.1 (eqs 47-54) and 3.6 (eqs 65-69); docs/model.md section 4.
 
 The viscosity is ``eta = eta0*exp(-alpha*dT)`` (eq 26).  At a contact site
 the temperature rise dT follows from the power dissipated in the damper
@@ -339,7 +339,7 @@ def mu_over_c_temperature(dT, alpha, beta):
 def extremal_velocity(chi):
     """The vc at which the heated cone's vt is largest: ``sqrt(e/chi)``.
 
-    There ``xi* = 1`` and ``vt = 1/sqrt(e*chi)``.  MODEL.md section 5: the
+    There ``xi* = 1`` and ``vt = 1/sqrt(e*chi)``.  docs/model.md section 5: the
     paper prints ``sqrt(exp(-xi*))/chi``; the consistency equation gives
     ``sqrt(e/chi)``.
 

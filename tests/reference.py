@@ -1,6 +1,6 @@
 """Slow, obvious pure-NumPy references for the compiled kernels.
 
-Written from MODEL.md, independently of fortran/: loops and numpy.fft
+Written from docs/model.md, independently of fortran/: loops and numpy.fft
 only, no pyfric internals.  Tests compare the kernels with these.
 """
 
@@ -10,7 +10,7 @@ import numpy as np
 
 
 def synthesize_numpy(n, rms_height, hurst, theta):
-    """Profiles from phases theta (R, n//2) by numpy.fft.irfft (MODEL.md section 2)."""
+    """Profiles from phases theta (R, n//2) by numpy.fft.irfft (docs/model.md section 2)."""
     theta = np.atleast_2d(theta)
     m = n // 2
     k = np.arange(1, m + 1, dtype=float)
@@ -32,7 +32,7 @@ def chain_three_pass(z0, dx, d, v, shear_modulus, viscosity, start=0, passes=3):
     Independent of the one-pass argument: it starts from an arbitrary site
     with undeformed material and lets the transient wash out.  Returns the
     totals (F_N, signed sum f*slope, N_cont, sum slope^2 over contact) of
-    the last pass and the per-site w, f of that pass.  MODEL.md section 3.
+    the last pass and the per-site w, f of that pass.  docs/model.md section 3.
     """
     n = len(z0)
     k = 4.0 * shear_modulus * dx

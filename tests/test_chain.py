@@ -1,4 +1,4 @@
-"""The isothermal Kelvin-chain steady state (issue 3, MODEL.md section 3)."""
+"""The isothermal Kelvin-chain steady state (issue 3, docs/model.md section 3)."""
 
 import numpy as np
 import pytest
@@ -123,7 +123,7 @@ def test_limits(rough):
             assert r.mu[0, 0] == pytest.approx(mu62 + floor, rel=1e-9)
             assert abs(r.mu[0, 0] / mu62 - 1) <= 1.01 * floor / mu62
     assert floor / mu62 < 0.05  # at vH = 1, eq 62 alone is within 5 %
-    # dbar < 1 at high vH: the plateau mu/gradz near sqrt 2 (MODEL.md: 1.43 at H = 0.7)
+    # dbar < 1 at high vH: the plateau mu/gradz near sqrt 2 (docs/model.md §3: 1.43 at H = 0.7)
     v_h = np.logspace(0.5, 2.5, 9)
     mus = np.array([contact.steady_state_dimensionless(z, DX, 0.05, v_h, MAT, rms_height=H,
                                                        rms_slope=gradz).mu[0] for z in rough])

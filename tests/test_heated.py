@@ -1,4 +1,4 @@
-"""The heated Kelvin chain and the heated cone (issue 4, MODEL.md section 4)."""
+"""The heated Kelvin chain and the heated cone (issue 4, docs/model.md section 4)."""
 
 import numpy as np
 import pytest
@@ -84,7 +84,7 @@ def test_heated_cone_follows_eq52_and_eq54(chi):
 
 
 def test_model_md_value_at_chi_1():
-    # MODEL.md section 4: 0.8387 from the simulation against 0.8386 (eq 52)
+    # docs/model.md section 4: 0.8387 from the simulation against 0.8386 (eq 52)
     assert cone.simulate(1.0, cone_material(1.0), slope=C, indentation=D) == pytest.approx(0.8387, abs=2e-4)
 
 
@@ -134,7 +134,7 @@ def test_bad_heating_argument():
 def test_material_thermal_groups():
     m = Material.with_heating(10e6, 1e4, 0.013)
     assert m == PAPER_MATERIAL and m.has_heating
-    # MODEL.md section 1: chi = 0.00889 and l_t = 10.6 h for the paper's values
+    # docs/model.md section 1: chi = 0.00889 and l_t = 10.6 h for the paper's values
     assert m.chi(H) == pytest.approx(0.00889, abs=5e-6)
     assert m.thermal_length / H == pytest.approx(10.6, abs=0.05)
     assert m.heat_coefficient == pytest.approx(2 * m.alpha * m.viscosity / m.conductivity)

@@ -1,4 +1,4 @@
-"""Surface synthesis (issue 2, MODEL.md section 2)."""
+"""Surface synthesis (issue 2, docs/model.md section 2)."""
 
 import numpy as np
 import pytest
@@ -24,7 +24,7 @@ def test_mean_zero_rms_exact_and_parseval_slope(n, hurst):
 
 
 def test_paper_slopes_match_model_md():
-    # MODEL.md section 2: at the paper's values, H = 0.7, eq 14 gives
+    # docs/model.md section 2: at the paper's values, H = 0.7, eq 14 gives
     # 0.00330 and eq 55 gives 0.00502.
     assert surface.rms_slope_exact(hurst=0.7, **PAPER) == pytest.approx(0.00330, abs=5e-6)
     assert surface.rms_slope_eq55(hurst=0.7, **PAPER) == pytest.approx(0.00502, abs=5e-6)

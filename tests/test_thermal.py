@@ -1,4 +1,4 @@
-"""Temperature: consistency solver and heated cone (issue 4, MODEL.md section 4)."""
+"""Temperature: consistency solver and heated cone (issue 4, docs/model.md section 4)."""
 
 import math
 
@@ -184,7 +184,7 @@ def test_heated_equals_isothermal_without_heating():
 
 
 def test_heated_cone_model_md_value():
-    # MODEL.md section 4: eq 52 gives 0.8386 at chi = 1, vc = 1
+    # docs/model.md section 4: eq 52 gives 0.8386 at chi = 1, vc = 1
     assert thermal.mu_over_c_heated(1.0, 1.0) == pytest.approx(0.8386, abs=5e-5)
 
 
@@ -272,7 +272,7 @@ def test_alpha():
     assert thermal.alpha_from_halving() == pytest.approx(0.0231, abs=5e-5)
     assert thermal.alpha_from_halving(30.0) == math.log(2) / 30
     assert thermal.alpha_from_halving(np.inf) == 0.0
-    # "30 K halves eta at 300 K": U0 = 10 ln 2 kB T0 (MODEL.md section 5)
+    # "30 K halves eta at 300 K": U0 = 10 ln 2 kB T0 (docs/model.md section 5)
     T0 = 300.0
     U0 = 10 * math.log(2) * KB * T0
     assert thermal.alpha_from_activation(U0, T0) == pytest.approx(
