@@ -24,41 +24,50 @@ subroutine surface_synthesize(n, m, nr, hurst, rms_height, phases, z, status)
     call synthesize(n, nr, hurst, rms_height, phases, z, status)
 end subroutine surface_synthesize
 
-!> Steady states of the Kelvin chain on one profile for a grid of
-!> indentations d(nd) x velocities v(nv) (docs/model.md sections 3 and 4).
+!> Steady states of the Kelvin chain on one profile for nl cases ("lanes",
+!> docs/model.md sections 3, 4 and 6): lane l has indentation d(l) (m, any
+!> sign: it is measured from the mean line, and a lane with
+!> max(d - z0) <= 0 has no contact) and velocity v(lane_v(l)) (m/s, >= 0),
+!> lane_v(l) in 1..nv.  A grid d(nd) x v(nv) is nl = nd*nv lanes; load
+!> control passes one indentation per (load, velocity) and, later, only the
+!> lanes still iterating.  Each velocity's rates (and with heating its
+!> per-site consistency solves) are computed once for all its lanes.
 !> periodic: 1 periodic profile, 0 single asperity (material enters at the
 !> right end).  heat_coef = 2 alpha eta0 / lambda (s^2/m^2), 0 for no
 !> heating: phi = heat_coef v^2 s^2 at a site of forward slope s.
 !> ambient: 0 -- free relaxation keeps the viscosity of the last contact
 !> ("carried"), 1 -- free relaxation at eta0 ("ambient").
-!> Outputs (nd, nv): normal force fn (N), signed tangential sum
+!> Outputs per lane (nl): normal force fn (N), signed tangential sum
 !> fxs = sum f*slope (N), contact count nc, sum of contact slope**2 s2,
 !> sum and max over contact sites of xi = alpha dT (xisum, ximax).
-!> status: 0 ok, 1 bad sizes, 2 bad parameters.
-subroutine chain_grid(n, z0, dx, periodic, nd, d, nv, v, shear_modulus, &
-                      viscosity, heat_coef, ambient, fn, fxs, nc, s2, &
-                      xisum, ximax, status)
-    use pyfric_chain, only: steady_grid
+!> status: 0 ok, 1 bad sizes or velocity index, 2 bad parameters,
+!> 3 a velocity so large that exp(-dt/tau) rounds to 1 (refused in Python
+!> long before, see pyfric.contact).
+subroutine chain_lanes(n, z0, dx, periodic, nv, v, nl, d, lane_v, &
+                       shear_modulus, viscosity, heat_coef, ambient, fn, fxs, &
+                       nc, s2, xisum, ximax, status)
+    use pyfric_chain, only: steady_lanes
     implicit none
-    integer, intent(in) :: n, periodic, nd, nv, ambient
-    double precision, intent(in) :: z0(n), dx, d(nd), v(nv)
+    integer, intent(in) :: n, periodic, nv, nl, ambient
+    integer, intent(in) :: lane_v(nl)
+    double precision, intent(in) :: z0(n), dx, v(nv), d(nl)
     double precision, intent(in) :: shear_modulus, viscosity, heat_coef
-    double precision, intent(out) :: fn(nd, nv), fxs(nd, nv), s2(nd, nv)
-    double precision, intent(out) :: xisum(nd, nv), ximax(nd, nv)
-    integer, intent(out) :: nc(nd, nv)
+    double precision, intent(out) :: fn(nl), fxs(nl), s2(nl)
+    double precision, intent(out) :: xisum(nl), ximax(nl)
+    integer, intent(out) :: nc(nl)
     integer, intent(out) :: status
-    double precision :: ncd(nd, nv)
+    double precision :: ncd(nl)
 !f2py threadsafe
 
-    call steady_grid(n, z0, dx, periodic /= 0, nd, d, nv, v, shear_modulus, &
-                     viscosity, heat_coef, ambient /= 0, fn, fxs, ncd, s2, &
-                     xisum, ximax, status)
+    call steady_lanes(n, z0, dx, periodic /= 0, nv, v, nl, d, lane_v, &
+                      shear_modulus, viscosity, heat_coef, ambient /= 0, fn, &
+                      fxs, ncd, s2, xisum, ximax, status)
     nc = nint(ncd)
-end subroutine chain_grid
+end subroutine chain_lanes
 
 !> One steady state (d, v) with the state of every site: compression w(n)
 !> (m), force f(n) (N), contact flag contact(n), xi(n) = alpha dT at
-!> contact sites (0 elsewhere).  Arguments and status as chain_grid.
+!> contact sites (0 elsewhere).  Arguments and status as chain_lanes.
 subroutine chain_profile(n, z0, dx, periodic, d, v, shear_modulus, viscosity, &
                          heat_coef, ambient, w, f, contact, xi, status)
     use pyfric_chain, only: steady_profile

@@ -15,16 +15,19 @@
 !> and visits every site once, ending on it.  Non-periodic profiles (single
 !> asperities) take undeformed material in at the right end.
 !>
-!> Batching: every (d, v) case is a "lane"; the lane loop is innermost and
-!> branch-free so it vectorises, and memory is O(n + lanes).  The profile
-!> and its slopes are first copied into visiting order, so the site loop
-!> reads them contiguously.
+!> Batching: every (d, v) case is a "lane"; the caller passes any set of
+!> lanes as (indentation, velocity index) pairs (steady_lanes), e.g. a
+!> grid d x v, or the unconverged cases of a load-control iteration.  The
+!> lane loop is innermost and branch-free so it vectorises, and memory is
+!> O(n + lanes).  The profile and its slopes are first copied into
+!> visiting order, so the site loop reads them contiguously.
 !>   - Isothermal: the rates tau/dt and exp(-dt/tau) depend on the
-!>     velocity only, so each lane carries its own pair and the whole grid
-!>     is one list of lanes, swept LANE_BLOCK at a time with the block's
+!>     velocity only, so each lane carries its own pair and all isothermal
+!>     lanes form one list, swept LANE_BLOCK at a time with the block's
 !>     state in registers (sweep_isothermal).
 !>   - Heated: the rates depend on the site as well, so one sweep carries
-!>     one velocity and its indentations (sweep_lanes).
+!>     one velocity and its lanes (sweep_lanes), after one computation of
+!>     that velocity's per-site rates.
 !> Every lane runs the same arithmetic whatever its neighbours, so a case
 !> gives the same bits alone or in any grid.
 !>
@@ -34,7 +37,7 @@
 !>
 !> Subnormal numbers: a free compression decays geometrically and would
 !> pass through the subnormal range, where each operation costs ~100
-!> cycles on x86.  The drivers (steady_grid, steady_profile) therefore run
+!> cycles on x86.  The drivers (steady_lanes, steady_profile) therefore run
 !> with IEEE underflow set to flush-to-zero where the processor supports
 !> it; Fortran restores the caller's mode when they return.  A compression
 !> below 2.2e-308 m is zero for every purpose here, so no result changes;
@@ -63,7 +66,7 @@ module pyfric_chain
     integer, parameter :: LANE_BLOCK = 32
 
     ! The drivers behind pyfric._kernels; everything else is their detail.
-    public :: steady_grid, steady_profile
+    public :: steady_lanes, steady_profile
 
 contains
 
@@ -360,25 +363,59 @@ contains
         end if
     end subroutine site_rates
 
-    !> Steady states for the grid d(nd) x v(nv) on one profile (the
-    !> computation behind pyfric._kernels.chain_grid, whose comment
-    !> describes the arguments).  Velocities whose rates are isothermal
-    !> join one list of lanes for sweep_isothermal; heated ones are swept
-    !> one at a time.
-    subroutine steady_grid(n, z0, dx, periodic, nd, d, nv, v, shear_modulus, &
-                           viscosity, heat_coef, ambient, fn, fxs, nc, s2, &
-                           xisum, ximax, status)
-        integer, intent(in) :: n, nd, nv
-        real(dp), intent(in) :: z0(n), dx, d(nd), v(nv)
+    !> Stable counting sort of lanes by velocity: the lanes of velocity j
+    !> are by_velocity(first(j):first(j + 1) - 1), in their own order.
+    pure subroutine group_lanes(nv, nl, lane_v, first, by_velocity)
+        integer, intent(in) :: nv, nl, lane_v(nl)
+        integer, intent(out) :: first(nv + 1), by_velocity(nl)
+        integer :: next(nv), j, l
+
+        first = 0
+        do l = 1, nl
+            first(lane_v(l) + 1) = first(lane_v(l) + 1) + 1
+        end do
+        first(1) = 1
+        do j = 1, nv
+            first(j + 1) = first(j + 1) + first(j)
+        end do
+        next = first(1:nv)
+        do l = 1, nl
+            by_velocity(next(lane_v(l))) = l
+            next(lane_v(l)) = next(lane_v(l)) + 1
+        end do
+    end subroutine group_lanes
+
+    !> Steady states of nl lanes on one profile, lane l being the case
+    !> (d(l), v(lane_v(l))) -- the computation behind
+    !> pyfric._kernels.chain_lanes, whose comment describes the arguments.
+    !>
+    !> Lanes are (indentation, velocity index) pairs rather than a grid so
+    !> that a caller may ask for any set of cases: a grid d x v, one
+    !> indentation per velocity, or only the cases of a root finder that
+    !> have not converged yet (load control, docs/model.md section 6).
+    !> The lanes are grouped by velocity (group_lanes): velocities whose
+    !> rates are isothermal send all their lanes into one list for
+    !> sweep_isothermal; a heated velocity computes its per-site rates once
+    !> (site_rates, the consistency solves) and sweeps its own lanes
+    !> (sweep_lanes).  A lane's result depends only on its own (d, v), so
+    !> it is the same bits in any set of lanes and in any order.
+    subroutine steady_lanes(n, z0, dx, periodic, nv, v, nl, d, lane_v, &
+                            shear_modulus, viscosity, heat_coef, ambient, &
+                            fn, fxs, nc, s2, xisum, ximax, status)
+        integer, intent(in) :: n, nv, nl, lane_v(nl)
+        real(dp), intent(in) :: z0(n), dx, v(nv), d(nl)
         real(dp), intent(in) :: shear_modulus, viscosity, heat_coef
         logical, intent(in) :: periodic, ambient
-        real(dp), intent(out) :: fn(nd, nv), fxs(nd, nv), nc(nd, nv)
-        real(dp), intent(out) :: s2(nd, nv), xisum(nd, nv), ximax(nd, nv)
+        real(dp), intent(out) :: fn(nl), fxs(nl), nc(nl), s2(nl)
+        real(dp), intent(out) :: xisum(nl), ximax(nl)
         integer, intent(out) :: status
         real(dp) :: slope(n), zs(n), ss(n), ratio(n), decay(n), xi(n)
         real(dp) :: r0, decay0
-        real(dp), allocatable :: ld(:), lr(:), le(:), lps(:), lpxs(:), lnc(:), ls2(:)
-        integer :: order(n), iso(nv), niso, j, m
+        ! The isothermal list: its lanes' indentations and rates, the lane
+        ! each entry stands for, and the sweep's outputs.
+        real(dp) :: ld(nl), lr(nl), le(nl), lps(nl), lpxs(nl), lnc(nl), ls2(nl)
+        integer :: iso_lane(nl)
+        integer :: order(n), first(nv + 1), by_velocity(nl), niso, j, m
         logical :: heated
 
         fn = 0.0_dp
@@ -387,51 +424,82 @@ contains
         s2 = 0.0_dp
         xisum = 0.0_dp
         ximax = 0.0_dp
-        call check_chain_args(n, nd * nv, dx, shear_modulus, viscosity, &
+        call check_chain_args(n, nl, dx, shear_modulus, viscosity, &
                               heat_coef, status)
+        if (status == 0 .and. nv < 1) status = 1
         if (status /= 0) return
+        if (any(lane_v < 1 .or. lane_v > nv)) then
+            status = 1
+            return
+        end if
+        if (any(.not. (v >= 0.0_dp))) then
+            status = 2
+            return
+        end if
         if (ieee_support_underflow_control(dx)) &
             call ieee_set_underflow_mode(gradual=.false.)
         call forward_slopes(n, z0, dx, periodic, slope)
         call sweep_order(n, z0, periodic, order)
         zs = z0(order)
         ss = slope(order)
+        call group_lanes(nv, nl, lane_v, first, by_velocity)
 
         niso = 0
-        allocate(ld(nd * nv), lr(nd * nv), le(nd * nv))
         do j = 1, nv
-            ! Only a heated velocity needs rates per site; skipping them
-            ! otherwise keeps the cost of a velocity O(nd), not O(n).
+            m = first(j + 1) - first(j)
+            if (m == 0) cycle
             call rates_isothermal(v(j), dx, shear_modulus, viscosity, r0, decay0)
+            if (decay0 >= 1.0_dp) then
+                ! dt/tau below the resolution of exp: the one-pass start
+                ! site would be out of contact (docs/model.md section 6).
+                ! The Python layer refuses such speeds before this.
+                status = 3
+                return
+            end if
+            ! Only a heated velocity needs rates per site; skipping them
+            ! otherwise keeps the cost of a velocity O(lanes), not O(n).
             heated = .false.
             if (heat_coef > 0.0_dp .and. v(j) > 0.0_dp) &
                 call site_rates(n, ss, v(j), dx, shear_modulus, viscosity, &
                                 heat_coef, ambient, ratio, decay, xi, decay0, heated)
             if (heated) then
-                call sweep_lanes(n, zs, ss, periodic, nd, d, ratio, decay, xi, &
-                                 decay0, fn(:, j), fxs(:, j), nc(:, j), &
-                                 s2(:, j), xisum(:, j), ximax(:, j))
+                call sweep_velocity(by_velocity(first(j):first(j + 1) - 1), m)
             else
-                niso = niso + 1
-                iso(niso) = j
-                ld(nd * (niso - 1) + 1:nd * niso) = d
-                lr(nd * (niso - 1) + 1:nd * niso) = r0
-                le(nd * (niso - 1) + 1:nd * niso) = decay0
+                iso_lane(niso + 1:niso + m) = by_velocity(first(j):first(j + 1) - 1)
+                ld(niso + 1:niso + m) = d(iso_lane(niso + 1:niso + m))
+                lr(niso + 1:niso + m) = r0
+                le(niso + 1:niso + m) = decay0
+                niso = niso + m
             end if
         end do
-        m = nd * niso
-        allocate(lps(m), lpxs(m), lnc(m), ls2(m))
-        call sweep_isothermal(n, zs, ss, periodic, m, ld(1:m), lr(1:m), le(1:m), &
-                              lps, lpxs, lnc, ls2)
-        do j = 1, niso
-            fn(:, iso(j)) = lps(nd * (j - 1) + 1:nd * j)
-            fxs(:, iso(j)) = lpxs(nd * (j - 1) + 1:nd * j)
-            nc(:, iso(j)) = lnc(nd * (j - 1) + 1:nd * j)
-            s2(:, iso(j)) = ls2(nd * (j - 1) + 1:nd * j)
-        end do
+        call sweep_isothermal(n, zs, ss, periodic, niso, ld(1:niso), lr(1:niso), &
+                              le(1:niso), lps(1:niso), lpxs(1:niso), lnc(1:niso), &
+                              ls2(1:niso))
+        fn(iso_lane(1:niso)) = lps(1:niso)
+        fxs(iso_lane(1:niso)) = lpxs(1:niso)
+        nc(iso_lane(1:niso)) = lnc(1:niso)
+        s2(iso_lane(1:niso)) = ls2(1:niso)
         fn = spring_constant(shear_modulus, dx) * fn
         fxs = spring_constant(shear_modulus, dx) * fxs
-    end subroutine steady_grid
+
+    contains
+
+        !> The m lanes `lanes` of one heated velocity, with the per-site
+        !> rates just computed; results scattered back to those lanes.
+        subroutine sweep_velocity(lanes, m)
+            integer, intent(in) :: m, lanes(m)
+            real(dp) :: ps(m), pxs(m), cs(m), ss2(m), xs(m), xm(m)
+
+            call sweep_lanes(n, zs, ss, periodic, m, d(lanes), ratio, decay, xi, &
+                             decay0, ps, pxs, cs, ss2, xs, xm)
+            fn(lanes) = ps
+            fxs(lanes) = pxs
+            nc(lanes) = cs
+            s2(lanes) = ss2
+            xisum(lanes) = xs
+            ximax(lanes) = xm
+        end subroutine sweep_velocity
+    end subroutine steady_lanes
 
     !> One steady state (d, v) with the state of every site (the
     !> computation behind pyfric._kernels.chain_profile): compression w(n)
@@ -463,6 +531,10 @@ contains
         call sweep_order(n, z0, periodic, order)
         call site_rates(n, slope(order), v, dx, shear_modulus, viscosity, &
                         heat_coef, ambient, ratio, decay, xs, decay0, heated)
+        if (decay0 >= 1.0_dp) then
+            status = 3  ! as in steady_lanes
+            return
+        end if
         call sweep_profile(n, z0(order), periodic, d, ratio, decay, decay0, &
                            ws, ps, cs)
         w(order) = ws

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _validate as _v
-from ._kernels import chain_grid as _chain_grid
+from ._kernels import chain_lanes as _chain_lanes
 from ._kernels import chain_profile as _chain_profile
 from .material import Material
 
@@ -184,14 +184,19 @@ def steady_state(
     mode = _check_heating(heating, material)
     d = _grid_axis("indentation", indentation)
     v = _grid_axis("velocity", velocity)
-    fn, fxs, nc, s2, xisum, ximax, status = _chain_grid(
-        n=z0.size, z0=z0, dx=dx, periodic=int(bool(periodic)), nd=d.size, d=d,
-        nv=v.size, v=v, shear_modulus=material.shear_modulus,
-        viscosity=material.viscosity, heat_coef=material.heat_coefficient,
-        ambient=int(mode == "ambient"),
+    # lanes in column order: lane a + nd*b is (d[a], v[b])
+    fn, fxs, nc, s2, xisum, ximax, status = _chain_lanes(
+        n=z0.size, z0=z0, dx=dx, periodic=int(bool(periodic)), nv=v.size, v=v,
+        nl=d.size * v.size, d=np.tile(d, v.size),
+        lane_v=np.repeat(np.arange(1, v.size + 1), d.size),
+        shear_modulus=material.shear_modulus, viscosity=material.viscosity,
+        heat_coef=material.heat_coefficient, ambient=int(mode == "ambient"),
     )
     if status != 0:
-        raise _v.status_error("chain_grid", status)
+        raise _v.status_error("chain_lanes", status)
+    grid = (d.size, v.size)
+    fn, fxs, nc, s2, xisum, ximax = (a.reshape(grid, order="F") for a in
+                                     (fn, fxs, nc, s2, xisum, ximax))
     fx = np.abs(fxs)
     nc = np.asarray(nc, dtype=np.int64)
     touching = nc > 0

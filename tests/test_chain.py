@@ -208,7 +208,7 @@ def test_bad_input(kwargs, name, monkeypatch):
     def boom(**kw):
         raise AssertionError("kernel reached with invalid input")
 
-    monkeypatch.setattr(contact, "_chain_grid", boom)
+    monkeypatch.setattr(contact, "_chain_lanes", boom)
     args = dict(profile=np.linspace(0, 1e-6, 10), dx=1e-6, indentation=1e-7, velocity=1e-3,
                 material=MAT)
     args.update(kwargs)
