@@ -2,7 +2,11 @@
 
 docs/model.md section 3 is the specification: the exact one-pass steady state
 on a periodic profile (no iteration, no transient), and the single-asperity
-mode in which undeformed material enters at the right end.
+mode in which undeformed material enters at the right end.  Indentations
+are measured from the mean line and may be negative (light contact,
+docs/model.md section 6); :func:`steady_state_at_load` (defined in
+:mod:`pyfric.load`, re-exported here) finds the indentation for a given
+normal force.
 """
 
 from __future__ import annotations
@@ -17,24 +21,41 @@ from ._kernels import chain_profile as _chain_profile
 from .material import Material
 
 __all__ = [
+    "MIN_STEP_OVER_RELAXATION",
     "SteadyState",
     "SteadyProfile",
+    "max_velocity",
     "steady_state",
+    "steady_state_at_load",
     "steady_state_dimensionless",
     "steady_profile",
 ]
 
+#: Smallest dt/tau = dx G / (eta0 v0) accepted (docs/model.md section 6).
+#: The chain carries a free compression as w*exp(-dt/tau) per step, so a
+#: contact force depends on 1 - exp(-m dt/tau) after m free steps, which
+#: double precision resolves only to about 1e-16/(dt/tau) relative: 1e-6
+#: at this limit (measured against an expm1-based reference: 6e-7), and at
+#: dt/tau < 1.1e-16 exp(-dt/tau) rounds to 1 and the one-pass start site
+#: loses its contact.  Faster speeds are refused, never returned as NaN.
+MIN_STEP_OVER_RELAXATION = 1e-10
+
 
 @dataclass(frozen=True)
 class SteadyState:
-    """Steady-state totals on a grid of indentations x velocities.
+    """Steady-state totals on a grid of indentations (or loads) x velocities.
 
-    Every 2-D field has shape ``(len(indentation), len(velocity))``.
+    Every 2-D field has shape ``(nd, nv)``: nd indentations
+    (:func:`steady_state`, displacement control) or nd requested loads
+    (:func:`steady_state_at_load`, load control) by nv velocities.
 
     Attributes
     ----------
-    indentation : ndarray (nd,)
-        d in m.
+    indentation : ndarray (nd,) or (nd, nv)
+        d in m, measured from the mean line (negative in light contact).
+        Displacement control: the 1-D axis that was asked for.  Load
+        control (``control == "load"``): 2-D, the indentation found for
+        each (load, velocity).
     velocity : ndarray (nv,)
         v0 in m/s.
     normal_force : ndarray
@@ -58,6 +79,22 @@ class SteadyState:
         Number of sites N of the profile.
     dx : float
         Site spacing in m.
+    control : str
+        "displacement" (the indentation was given) or "load" (the normal
+        force was given; docs/model.md section 6).
+    requested_normal_force : ndarray (nd,) or None
+        Load control: the requested F_N in N, the first axis.  None under
+        displacement control.
+    load_attained : ndarray of bool (nd, nv) or None
+        Load control: True where ``normal_force`` equals the request within
+        the solver's ``rtol``.  False only where F_N(d) jumps over the
+        request (a heated material, see :func:`steady_state_at_load`); the
+        fields then hold the state at the jump, with its own ``normal_force``.
+        None under displacement control.
+    iterations : ndarray of int (nd, nv) or None
+        Load control: kernel evaluations each case took (the iteration's
+        kernel calls are ``iterations.max()``).  None under displacement
+        control.
     """
 
     indentation: np.ndarray
@@ -72,6 +109,10 @@ class SteadyState:
     heating: str
     n_sites: int
     dx: float
+    control: str = "displacement"
+    requested_normal_force: np.ndarray | None = None
+    load_attained: np.ndarray | None = None
+    iterations: np.ndarray | None = None
 
     @property
     def contact_fraction(self) -> np.ndarray:
@@ -134,8 +175,76 @@ def _check_heating(heating, material):
 
 
 def _grid_axis(name, value):
-    arr = _v.real_array(name, np.atleast_1d(value), ndim=1, low=0.0)
-    return arr
+    """A 1-D axis of finite values >= 0 (velocities, dimensionless speeds)."""
+    return _v.real_array(name, np.atleast_1d(value), ndim=1, low=0.0)
+
+
+def _indentation_axis(name, value):
+    """A 1-D axis of finite indentations of any sign (docs/model.md section 6)."""
+    return _v.real_array(name, np.atleast_1d(value), ndim=1)
+
+
+def max_velocity(material, dx) -> float:
+    """Largest v0 in m/s the chain resolves on spacing dx: dt/tau0 >= 1e-10.
+
+    dt/tau0 = dx G / (eta0 v0) (docs/model.md sections 3 and 6); see
+    :data:`MIN_STEP_OVER_RELAXATION`.  Heating only shortens tau, so the
+    ambient tau0 = eta0/G sets the limit.  ``inf`` for eta0 = 0.
+
+    Parameters
+    ----------
+    material : Material
+    dx : float
+        Site spacing in m (> 0).
+    """
+    material = _check_material(material)
+    dx = _v.real("dx", dx, low=0.0, low_open=True)
+    if material.viscosity == 0.0:
+        return np.inf
+    return dx * material.shear_modulus / (material.viscosity * MIN_STEP_OVER_RELAXATION)
+
+
+def _check_velocity(name, v, material, dx):
+    """Refuse speeds above :func:`max_velocity` (v: validated array >= 0)."""
+    vmax = max_velocity(material, dx)
+    if np.any(v > vmax):
+        raise ValueError(
+            f"{name} must be <= {vmax:.6g} m/s for this material and dx = {dx:.6g} m "
+            f"(dt/tau0 = dx G/(eta0 v0) >= {MIN_STEP_OVER_RELAXATION:g}: beyond, "
+            f"exp(-dt/tau0) is too close to 1 for double precision), max is {v.max():.6g}"
+        )
+    return v
+
+
+def _run_lanes(z0, dx, periodic, velocity, d, lane_v, material, mode):
+    """Kernel totals for lanes (d[l], velocity[lane_v[l]]) (0-based lane_v).
+
+    Returns the dict of per-lane fields of :class:`SteadyState` (1-D,
+    length len(d)).  Arguments are validated by the caller.
+    """
+    fn, fxs, nc, s2, xisum, ximax, status = _chain_lanes(
+        n=z0.size, z0=z0, dx=dx, periodic=int(bool(periodic)), nv=velocity.size,
+        v=velocity, nl=d.size, d=d, lane_v=lane_v + 1,
+        shear_modulus=material.shear_modulus, viscosity=material.viscosity,
+        heat_coef=material.heat_coefficient, ambient=int(mode == "ambient"),
+    )
+    if status != 0:
+        raise _v.status_error("chain_lanes", status)
+    fx = np.abs(fxs)
+    nc = np.asarray(nc, dtype=np.int64)
+    touching = nc > 0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mu = np.where(touching & (fn > 0), fx / fn, np.nan)
+        slope = np.where(touching, np.sqrt(s2 / np.maximum(nc, 1)), np.nan)
+        if mode == "none":
+            dt_mean = np.zeros_like(fn)
+            dt_max = np.zeros_like(fn)
+        else:
+            dt_mean = np.where(touching, xisum / np.maximum(nc, 1) / material.alpha, np.nan)
+            dt_max = np.where(touching, ximax / material.alpha, np.nan)
+    return dict(normal_force=fn, tangential_force=fx, mu=mu, contact_count=nc,
+                contact_rms_slope=slope, mean_temperature_rise=dt_mean,
+                max_temperature_rise=dt_max)
 
 
 def steady_state(
@@ -158,9 +267,13 @@ def steady_state(
     dx : float
         Site spacing in m (> 0).
     indentation : float or array_like (nd,)
-        d in m (>= 0), measured from the mean line z0 = 0 (eq 19).
+        d in m, any finite value, measured from the mean line z0 = 0 (eq
+        19; docs/model.md section 6).  Contact needs d > min(z0) (about -3h
+        on a rough surface); below it the result is no contact (F_N = 0,
+        N_cont = 0, mu NaN), not an error.
     velocity : float or array_like (nv,)
-        v0 in m/s (>= 0); 0 is the elastic limit.
+        v0 in m/s (>= 0); 0 is the elastic limit.  At most
+        :func:`max_velocity` (dt/tau0 >= 1e-10).
     material : Material
     periodic : bool
         True: periodic profile, exact one-pass steady state.  False: a
@@ -177,65 +290,73 @@ def steady_state(
     Returns
     -------
     SteadyState
-        Fields of shape (nd, nv).
+        Fields of shape (nd, nv); ``indentation`` is the 1-D axis.
+
+    See Also
+    --------
+    steady_state_at_load : the same at given normal forces.
     """
     z0, dx = _check_profile(profile, dx)
     material = _check_material(material)
     mode = _check_heating(heating, material)
-    d = _grid_axis("indentation", indentation)
-    v = _grid_axis("velocity", velocity)
+    d = _indentation_axis("indentation", indentation)
+    v = _check_velocity("velocity", _grid_axis("velocity", velocity), material, dx)
     # lanes in column order: lane a + nd*b is (d[a], v[b])
-    fn, fxs, nc, s2, xisum, ximax, status = _chain_lanes(
-        n=z0.size, z0=z0, dx=dx, periodic=int(bool(periodic)), nv=v.size, v=v,
-        nl=d.size * v.size, d=np.tile(d, v.size),
-        lane_v=np.repeat(np.arange(1, v.size + 1), d.size),
-        shear_modulus=material.shear_modulus, viscosity=material.viscosity,
-        heat_coef=material.heat_coefficient, ambient=int(mode == "ambient"),
-    )
-    if status != 0:
-        raise _v.status_error("chain_lanes", status)
-    grid = (d.size, v.size)
-    fn, fxs, nc, s2, xisum, ximax = (a.reshape(grid, order="F") for a in
-                                     (fn, fxs, nc, s2, xisum, ximax))
-    fx = np.abs(fxs)
-    nc = np.asarray(nc, dtype=np.int64)
-    touching = nc > 0
-    with np.errstate(invalid="ignore", divide="ignore"):
-        mu = np.where(touching & (fn > 0), fx / fn, np.nan)
-        slope = np.where(touching, np.sqrt(s2 / np.maximum(nc, 1)), np.nan)
-        if mode == "none":
-            dt_mean = np.zeros_like(fn)
-            dt_max = np.zeros_like(fn)
-        else:
-            dt_mean = np.where(touching, xisum / np.maximum(nc, 1) / material.alpha, np.nan)
-            dt_max = np.where(touching, ximax / material.alpha, np.nan)
-    return SteadyState(
-        indentation=d, velocity=v, normal_force=np.ascontiguousarray(fn),
-        tangential_force=np.ascontiguousarray(fx), mu=mu, contact_count=nc,
-        contact_rms_slope=slope, mean_temperature_rise=dt_mean,
-        max_temperature_rise=dt_max, heating=mode, n_sites=z0.size, dx=dx,
-    )
+    fields = _run_lanes(z0, dx, periodic, v, np.tile(d, v.size),
+                        np.repeat(np.arange(v.size), d.size), material, mode)
+    fields = {k: a.reshape((d.size, v.size), order="F").copy() for k, a in fields.items()}
+    return SteadyState(indentation=d, velocity=v, heating=mode, n_sites=z0.size, dx=dx,
+                       **fields)
 
 
 def steady_state_dimensionless(
     profile,
     dx,
-    dbar,
-    v_h,
-    material,
+    dbar=None,
+    v_h=None,
+    material=None,
     *,
+    fbar=None,
     rms_height=None,
     rms_slope=None,
     periodic=True,
     heating=None,
+    rtol=1e-10,
 ) -> SteadyState:
     """:func:`steady_state` on dimensionless axes dbar = d/h and vH.
 
-    ``vH = eta0 v0 gradz / (G h)`` (after eq 64).  ``rms_height`` h and
-    ``rms_slope`` gradz default to the profile's own RMS height and its
-    discrete eq 14 slope; pass the ensemble values (e.g.
-    :func:`pyfric.surface.rms_slope_exact`) to put several realizations on
-    the same axes.  The returned SteadyState carries d and v0 in SI.
+    ``vH = eta0 v0 gradz / (G h)`` (after eq 64).  Give exactly one of
+    ``dbar`` (displacement control) and ``fbar`` (load control,
+    :func:`steady_state_at_load`).
+
+    Parameters
+    ----------
+    profile, dx
+        As :func:`steady_state`.
+    dbar : float or array_like, optional
+        d/h, any finite value (light contact: down to min(z0)/h, about -3).
+    v_h : float or array_like
+        vH (>= 0).
+    material : Material
+    fbar : float or array_like, optional
+        Dimensionless load ``F_N / (4 G L h)`` with L = n dx (> 0;
+        docs/model.md section 6).  In the elastic limit it is the mean of
+        max(d - z0, 0)/h over the sites.
+    rms_height, rms_slope : float, optional
+        h and gradz; default to the profile's own RMS height and its
+        discrete eq 14 slope.  Pass the ensemble values (e.g.
+        :func:`pyfric.surface.rms_slope_exact`) to put several realizations
+        on the same axes.
+    periodic, heating
+        As :func:`steady_state`.
+    rtol : float
+        Load control only: as :func:`steady_state_at_load`.
+
+    Returns
+    -------
+    SteadyState
+        d and v0 in SI; under load control ``requested_normal_force`` holds
+        fbar * 4 G L h in N.
     """
     z0, dx = _check_profile(profile, dx)
     material = _check_material(material)
@@ -245,14 +366,22 @@ def steady_state_dimensionless(
         rms_slope = float(np.sqrt(np.mean(((np.roll(z0, -1) - z0) / dx) ** 2)))
     h = _v.real("rms_height", rms_height, low=0.0, low_open=True)
     gradz = _v.real("rms_slope", rms_slope, low=0.0, low_open=True)
-    dbar = _grid_axis("dbar", dbar)
+    if (dbar is None) == (fbar is None):
+        raise ValueError("give exactly one of dbar (d/h) and fbar (F_N/(4 G L h))")
+    if v_h is None:
+        raise ValueError("v_h is required: the dimensionless velocities (>= 0)")
     v_h = _grid_axis("v_h", v_h)
     if material.viscosity == 0.0:
         raise ValueError("material.viscosity must be > 0 for dimensionless velocities")
-    return steady_state(
-        z0, dx, dbar * h, material.velocity(v_h, h, gradz), material,
-        periodic=periodic, heating=heating,
-    )
+    v0 = material.velocity(v_h, h, gradz)
+    if dbar is not None:
+        dbar = _indentation_axis("dbar", dbar)
+        return steady_state(z0, dx, dbar * h, v0, material, periodic=periodic,
+                            heating=heating)
+    fbar = _v.real_array("fbar", np.atleast_1d(fbar), ndim=1, low=0.0, low_open=True)
+    load = fbar * (4.0 * material.shear_modulus * z0.size * dx * h)
+    return steady_state_at_load(z0, dx, load, v0, material, periodic=periodic,
+                                heating=heating, rtol=rtol)
 
 
 def steady_profile(
@@ -260,14 +389,15 @@ def steady_profile(
 ) -> SteadyProfile:
     """The steady state of one (d, v0) site by site (Fig 3).
 
-    Arguments as :func:`steady_state`, with scalar ``indentation`` and
-    ``velocity``.
+    Arguments as :func:`steady_state`, with scalar ``indentation`` (any
+    finite d in m; below min(z0) no site is in contact) and ``velocity``.
     """
     z0, dx = _check_profile(profile, dx)
     material = _check_material(material)
     mode = _check_heating(heating, material)
-    d = _v.real("indentation", indentation, low=0.0)
+    d = _v.real("indentation", indentation)
     v = _v.real("velocity", velocity, low=0.0)
+    _check_velocity("velocity", np.array([v]), material, dx)
     w, f, contact, xi, status = _chain_profile(
         n=z0.size, z0=z0, dx=dx, periodic=int(bool(periodic)), d=d, v=v,
         shear_modulus=material.shear_modulus, viscosity=material.viscosity,
@@ -280,3 +410,8 @@ def steady_profile(
         x=np.arange(z0.size) * dx, rigid=z0 - d, elastomer=-w, force=f,
         contact=contact.astype(bool), temperature_rise=dt,
     )
+
+
+# Load control lives in its own module, which builds on the helpers above;
+# imported last because it imports them from here.
+from .load import steady_state_at_load  # noqa: E402

@@ -60,6 +60,7 @@ py.install_sources(
     'surface.py',
     'material.py',
     'contact.py',
+    'load.py',
     'cone.py',
     'estimates.py',
     'cli.py',

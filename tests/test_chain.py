@@ -133,8 +133,8 @@ def test_limits(rough):
 
 def test_no_contact_and_elastic_limit(rough):
     z0 = rough[2]
-    below = -z0.min() * 0  # d = 0 still touches (mean line); go under the lowest point
-    res = contact.steady_state(z0 - z0.min() + 1e-9, DX, [0.0], [0.0, 1e-3], MAT)
+    # d = 0 still touches (mean line); at and under the lowest point there is no contact
+    res = contact.steady_state(z0, DX, [z0.min(), z0.min() - 1e-9, -1.0], [0.0, 1e-3], MAT)
     assert np.all(np.isnan(res.mu)) and np.all(res.contact_count == 0)
     assert np.all(res.normal_force == 0) and np.all(np.isnan(res.contact_rms_slope))
     # v0 = 0: f = k g on every site with g > 0, no friction beyond the elastic sum
@@ -144,7 +144,6 @@ def test_no_contact_and_elastic_limit(rough):
     k = 4 * MAT.shear_modulus * DX
     assert res.normal_force[0, 0] == pytest.approx(k * g[g > 0].sum(), rel=1e-12)
     assert res.contact_count[0, 0] == np.count_nonzero(g > 0)
-    del below
 
 
 def test_grid_shapes_and_batch_independence(rough):
@@ -195,11 +194,14 @@ def test_measured_profile_works():
         (dict(dx=0.0), "dx"),
         (dict(dx=-1.0), "dx"),
         (dict(dx=np.nan), "dx"),
-        (dict(indentation=-1e-9), "indentation"),
         (dict(indentation=np.nan), "indentation"),
+        (dict(indentation=-np.inf), "indentation"),
+        (dict(indentation=[0.0, np.inf]), "indentation"),
         (dict(indentation=[[0.0, 1.0]]), "indentation"),
         (dict(velocity=-1.0), "velocity"),
         (dict(velocity=[1.0, np.nan]), "velocity"),
+        (dict(velocity=np.inf), "velocity"),
+        (dict(velocity=1e12), "velocity"),  # dt/tau below 1e-10 (docs/model.md section 6)
         (dict(material="rubber"), "material"),
         (dict(heating="hot"), "heating"),
     ],

@@ -1,0 +1,288 @@
+"""Load control: the steady state at a given normal force (docs/model.md section 6).
+
+Experiments fix the normal load F_N, not the indentation d.  For every
+requested load and velocity, :func:`steady_state_at_load` finds the d at
+which the one-pass steady state of :func:`pyfric.contact.steady_state`
+carries that load, by a safeguarded bracketing iteration (Illinois
+regula falsi with bisection steps) that advances all cases together: one
+kernel call per iteration over the (d, v0) pairs still iterating.
+
+Why it works (docs/model.md section 6): F_N(d) = 0 at d = min(z0), where
+contact begins, and without heating F_N(d) is continuous and strictly
+increasing above it.  The elastic limit bounds it from below,
+F_N(d, v0) >= k sum_i max(d - z0_i, 0) (k = 4 G dx): summed over the
+ring, the damper terms k (tau/dt)(w_i - w_{i+1}) cancel, every free site
+contributes a force <= 0 to that sum, and w_i >= max(g_i, 0).  The
+inverse of that piecewise-linear curve, computed exactly from the sorted
+profile, is therefore an upper end of the bracket; the lower end,
+d = min(z0), costs no kernel call.
+
+With heating the site viscosities depend on v0 and the slope only, yet
+F_N(d) is not continuous: a site that starts to touch at zero
+interference switches the viscosity of the material behind it (its own
+heated one, "carried") or meets the chain with a force that does not
+start at 0 (a hot site's damper, both modes).  F_N then jumps -- upwards
+in "ambient" mode, both ways in "carried" mode, where F_N(d) is not even
+monotone at high speed.  A load inside a jump has no steady state; the
+iteration then converges to the jump and reports it (``load_attained``
+False).  In "carried" mode a load may also be carried at several
+indentations; the iteration returns one of them, the same one for the
+same case whatever the grid.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+
+from . import _validate as _v
+from .contact import (
+    SteadyState,
+    _check_heating,
+    _check_material,
+    _check_profile,
+    _check_velocity,
+    _grid_axis,
+    _run_lanes,
+)
+
+__all__ = ["steady_state_at_load"]
+
+#: Kernel evaluations per case before the iteration gives up.  Bisection
+#: alone halves the bracket at least every third evaluation, and 64
+#: halvings take any bracket of doubles down to adjacent numbers, so this
+#: is reached only by a bug.
+_MAX_EVALUATIONS = 300
+
+#: Regula falsi steps allowed without the bracket halving before a
+#: bisection step is forced (the safeguard that bounds the iteration).
+_STEPS_PER_HALVING = 3
+
+
+def elastic_indentation(z0, spring_constant, normal_force):
+    """d with k sum_i max(d - z0_i, 0) = F_N: the v0 = 0 load curve inverted.
+
+    Exact for a piecewise-linear curve: sorted heights y_j = z_(j) - min z0
+    and prefix sums Y_m; with m sites in contact F_N/k = m e - Y_m, so
+    e = (F_N/k + Y_m)/m and d = min z0 + e.  Computed relative to min z0
+    so that light contact (e much smaller than |d|) keeps its digits.
+
+    Parameters
+    ----------
+    z0 : ndarray (n,)
+        Profile in m.
+    spring_constant : float
+        k = 4 G dx in N/m.
+    normal_force : ndarray
+        F_N in N (> 0), any shape.
+
+    Returns
+    -------
+    ndarray
+        d in m, the shape of ``normal_force``.
+    """
+    y = np.sort(z0) - z0.min()
+    prefix = np.cumsum(y)
+    count = np.arange(1, y.size + 1)
+    # F/k at d = z_(m): the m-1 lower sites are in contact; made monotone
+    # against rounding so that searchsorted sees a sorted array.
+    breaks = np.maximum.accumulate(count * y - prefix)
+    u = np.asarray(normal_force, dtype=float) / spring_constant
+    m = np.maximum(np.searchsorted(breaks, u, side="right"), 1)
+    return z0.min() + (u + prefix[m - 1]) / m
+
+
+def steady_state_at_load(
+    profile,
+    dx,
+    normal_force,
+    velocity,
+    material,
+    *,
+    periodic=True,
+    heating=None,
+    rtol=1e-10,
+) -> SteadyState:
+    """Steady state at given normal forces F_N for every (F_N, v0).
+
+    For each load and velocity, the indentation d whose steady state
+    (:func:`pyfric.contact.steady_state`, eqs 10-23) carries the normal
+    force F_N (docs/model.md section 6), and every other steady-state
+    quantity there.
+
+    Parameters
+    ----------
+    profile : array_like (n,)
+        Rigid heights z0 in m, n >= 3 sites.
+    dx : float
+        Site spacing in m (> 0).
+    normal_force : float or array_like (nf,)
+        Requested F_N in N (> 0): the total normal force of the 1-D
+        substitute model over its length L = n dx.  The dimensionless load
+        is fbar = F_N / (4 G L h) (see
+        :func:`pyfric.contact.steady_state_dimensionless`).
+    velocity : float or array_like (nv,)
+        v0 in m/s (>= 0, at most :func:`pyfric.contact.max_velocity`).
+    material : Material
+    periodic : bool
+        As :func:`pyfric.contact.steady_state`; a single asperity (False)
+        needs a domain that covers the contact at the largest load.
+    heating : None, "carried" or "ambient"
+        As :func:`pyfric.contact.steady_state`.
+    rtol : float
+        Relative tolerance on F_N, in [1e-14, 0.1].  The default 1e-10 is
+        far above the rounding of the force sum (about 1e-16 sqrt(n)) and
+        puts d within about 1e-10 (d - min z0) of the exact root.
+
+    Returns
+    -------
+    SteadyState
+        ``control == "load"``; fields of shape (nf, nv);
+        ``indentation`` (nf, nv) is the d found (m);
+        ``requested_normal_force`` the loads asked for; ``normal_force``
+        equals them within ``rtol`` where ``load_attained``;
+        ``iterations`` the kernel evaluations each case took.
+
+    Warns
+    -----
+    RuntimeWarning
+        When some load is not attained: F_N(d) jumps over it (a heated
+        material, see the module notes), or it is below what double
+        precision resolves in d (a load far below one site's worth of
+        contact).  Those cases hold the steady state at the jump, the one
+        with F_N nearest the request.
+
+    Notes
+    -----
+    The iteration is Illinois' regula falsi on the bracket
+    [min z0, elastic-limit root] (the latter expanded geometrically in the
+    rare case it does not bound the root), with a bisection step whenever
+    three steps have not halved the bracket.  Each iteration is one call
+    of the chain kernel for the cases still iterating, so a case's result
+    never depends on the others.  Without heating the grid of the
+    benchmark (16 loads from light to full contact x 32 speeds, N = 5000)
+    takes about 4.5 evaluations per case on average, at most 8.
+    """
+    z0, dx = _check_profile(profile, dx)
+    material = _check_material(material)
+    mode = _check_heating(heating, material)
+    load = _v.real_array("normal_force", np.atleast_1d(normal_force), ndim=1, low=0.0,
+                         low_open=True)
+    v = _check_velocity("velocity", _grid_axis("velocity", velocity), material, dx)
+    rtol = _v.real("rtol", rtol, low=1e-14, high=0.1)
+
+    # Lanes in column order, as steady_state: lane a + nf*b is (load[a], v[b]).
+    target = np.tile(load, v.size)
+    lane_v = np.repeat(np.arange(v.size), load.size)
+    k = 4.0 * material.shear_modulus * dx
+
+    def evaluate(d, lanes):
+        return _run_lanes(z0, dx, periodic, v, d, lane_v[lanes], material, mode)
+
+    d, fields, error, evaluations = _illinois(
+        evaluate, target, z0.min(), elastic_indentation(z0, k, target), rtol)
+    attained = error <= rtol * target
+    if not attained.all():
+        worst = np.max(error[~attained] / target[~attained])
+        warnings.warn(
+            f"normal_force: {np.count_nonzero(~attained)} of {target.size} loads not "
+            f"attained within rtol = {rtol:g} (worst relative miss {worst:.3g}): F_N(d) "
+            f"jumps over them (heating = {mode!r}; docs/model.md section 6) or they are "
+            "below the resolution of d; see SteadyState.load_attained",
+            RuntimeWarning, stacklevel=2)
+    grid = (load.size, v.size)
+
+    def shaped(a):
+        return a.reshape(grid, order="F").copy()
+
+    return SteadyState(
+        indentation=shaped(d), velocity=v, heating=mode, n_sites=z0.size, dx=dx,
+        control="load", requested_normal_force=load, load_attained=shaped(attained),
+        iterations=shaped(evaluations), **{name: shaped(a) for name, a in fields.items()},
+    )
+
+
+def _illinois(evaluate, target, d_min, d_upper, rtol):
+    """Roots of F_N(d) = target for all lanes at once (safeguarded Illinois).
+
+    evaluate(d, lanes) returns the kernel fields for the lanes ``lanes``
+    (indices) at indentations d.  The bracket of a lane is [lo, hi] with
+    F(lo) < target <= F(hi); it starts at lo = d_min (F = 0, known without
+    a kernel call) and the first evaluation is at d_upper.  Returns the
+    indentation, the fields and the |F - target| of the evaluation
+    nearest the target for every lane, and each lane's evaluation count.
+    """
+    nl = target.size
+    lo = np.full(nl, d_min)
+    hi = d_upper.astype(float)
+    f_lo = -target  # F(d_min) - target: no contact at d_min
+    f_hi = np.full(nl, np.nan)
+    bracketed = np.zeros(nl, dtype=bool)  # F(hi) >= target known
+    last_side = np.zeros(nl, dtype=np.int8)  # end replaced last: +1 hi, -1 lo
+    width_ref = np.full(nl, np.inf)  # bracket width at the last halving
+    since_halved = np.zeros(nl, dtype=np.int64)
+    x = hi.copy()  # next indentation of each lane
+    best_d = np.full(nl, np.nan)
+    best_error = np.full(nl, np.inf)
+    best = None
+    evaluations = np.zeros(nl, dtype=np.int64)
+    active = np.ones(nl, dtype=bool)
+
+    while active.any():
+        lanes = np.flatnonzero(active)
+        if evaluations[lanes].max() >= _MAX_EVALUATIONS:
+            raise RuntimeError("pyfric load control did not converge; this is a bug in "
+                               "pyfric: please report it")
+        xs = x[lanes]
+        out = evaluate(xs, lanes)
+        evaluations[lanes] += 1
+        if best is None:
+            best = {name: np.empty(nl, dtype=a.dtype) for name, a in out.items()}
+        r = out["normal_force"] - target[lanes]
+        better = np.abs(r) < best_error[lanes]
+        kept = lanes[better]
+        best_error[kept] = np.abs(r[better])
+        best_d[kept] = xs[better]
+        for name, a in out.items():
+            best[name][kept] = a[better]
+
+        # Update the brackets (Illinois: an end kept twice in a row has its
+        # residual halved, which keeps regula falsi from stalling there).
+        above = r >= 0
+        up, down = lanes[above], lanes[~above]
+        hi[up], f_hi[up] = xs[above], r[above]
+        f_lo[up] = np.where(last_side[up] == 1, 0.5 * f_lo[up], f_lo[up])
+        last_side[up] = 1
+        bracketed[up] = True
+        lo[down], f_lo[down] = xs[~above], r[~above]
+        f_hi[down] = np.where(last_side[down] == -1, 0.5 * f_hi[down], f_hi[down])
+        last_side[down] = -1
+
+        done = np.abs(r) <= rtol * target[lanes]
+        # A lane whose upper end is not known yet (F below the target at
+        # the elastic estimate, possible with heating) expands it.
+        # Scaling d - min z0 by target/F at least doubles it, and brackets
+        # at once where F grows at least linearly in d - min z0.
+        grow = lanes[~bracketed[lanes] & ~done]
+        factor = np.clip(target[grow] / (target[grow] + f_lo[grow]), 2.0, 1e6)
+        x[grow] = d_min + factor * (lo[grow] - d_min)
+        hi[grow] = x[grow]
+
+        step = lanes[bracketed[lanes] & ~done]
+        width = hi[step] - lo[step]
+        halved = width <= 0.5 * width_ref[step]
+        width_ref[step] = np.where(halved, width, width_ref[step])
+        since_halved[step] = np.where(halved, 0, since_halved[step] + 1)
+        secant = (lo[step] * f_hi[step] - hi[step] * f_lo[step]) / (f_hi[step] - f_lo[step])
+        middle = lo[step] + 0.5 * width
+        use_secant = (since_halved[step] < _STEPS_PER_HALVING) & (secant > lo[step]) & (
+            secant < hi[step])
+        x[step] = np.where(use_secant, secant, middle)
+        since_halved[step] = np.where(use_secant, since_halved[step], 0)
+        # The bracket holds no double strictly inside: d is resolved to the
+        # last bit and F still misses the target -- a jump of F_N(d).
+        collapsed = step[~((x[step] > lo[step]) & (x[step] < hi[step]))]
+        active[lanes[done]] = False
+        active[collapsed] = False
+    return best_d, best, best_error, evaluations
