@@ -13,9 +13,14 @@ surface
 material
     :class:`Material`, the Kelvin elastomer and its dimensionless groups.
 contact
-    The exact steady state of the chain on a profile (eqs 10-23).
+    The exact steady state of the chain on a profile (eqs 10-23), at given
+    indentations (any sign: light contact) or given normal forces.
+load
+    Load control: :func:`pyfric.contact.steady_state_at_load`, the
+    indentation for each normal force (docs/model.md section 6).
 cone
-    The conical indenter, analytic (eqs 39-46) and simulated.
+    The conical indenter, analytic (eqs 39-46) and simulated, at given
+    indentation or load.
 estimates
     The paper's closed-form estimates for rough surfaces (eqs 59-64).
 thermal

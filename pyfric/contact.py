@@ -205,9 +205,13 @@ def max_velocity(material, dx) -> float:
 
 
 def _check_velocity(name, v, material, dx):
-    """Refuse speeds above :func:`max_velocity` (v: validated array >= 0)."""
-    vmax = max_velocity(material, dx)
-    if np.any(v > vmax):
+    """Refuse speeds above :func:`max_velocity` (v: validated array >= 0;
+    material and dx validated)."""
+    if material.viscosity == 0.0:
+        return v
+    # max_velocity without re-validating its arguments: this runs on every call
+    vmax = dx * material.shear_modulus / (material.viscosity * MIN_STEP_OVER_RELAXATION)
+    if v.max() > vmax:
         raise ValueError(
             f"{name} must be <= {vmax:.6g} m/s for this material and dx = {dx:.6g} m "
             f"(dt/tau0 = dx G/(eta0 v0) >= {MIN_STEP_OVER_RELAXATION:g}: beyond, "
@@ -217,14 +221,16 @@ def _check_velocity(name, v, material, dx):
 
 
 def _run_lanes(z0, dx, periodic, velocity, d, lane_v, material, mode):
-    """Kernel totals for lanes (d[l], velocity[lane_v[l]]) (0-based lane_v).
+    """Kernel totals for lanes (d[l], velocity[lane_v[l] - 1]).
+
+    ``lane_v`` holds 1-based velocity indices (int32, the kernel's own).
 
     Returns the dict of per-lane fields of :class:`SteadyState` (1-D,
     length len(d)).  Arguments are validated by the caller.
     """
     fn, fxs, nc, s2, xisum, ximax, status = _chain_lanes(
         n=z0.size, z0=z0, dx=dx, periodic=int(bool(periodic)), nv=velocity.size,
-        v=velocity, nl=d.size, d=d, lane_v=lane_v + 1,
+        v=velocity, nl=d.size, d=d, lane_v=lane_v,
         shear_modulus=material.shear_modulus, viscosity=material.viscosity,
         heat_coef=material.heat_coefficient, ambient=int(mode == "ambient"),
     )
@@ -303,8 +309,9 @@ def steady_state(
     v = _check_velocity("velocity", _grid_axis("velocity", velocity), material, dx)
     # lanes in column order: lane a + nd*b is (d[a], v[b])
     fields = _run_lanes(z0, dx, periodic, v, np.tile(d, v.size),
-                        np.repeat(np.arange(v.size), d.size), material, mode)
-    fields = {k: a.reshape((d.size, v.size), order="F").copy() for k, a in fields.items()}
+                        np.repeat(np.arange(1, v.size + 1, dtype=np.int32), d.size),
+                        material, mode)
+    fields = {k: a.reshape((d.size, v.size), order="F") for k, a in fields.items()}
     return SteadyState(indentation=d, velocity=v, heating=mode, n_sites=z0.size, dx=dx,
                        **fields)
 

@@ -10,24 +10,33 @@ kernel call per iteration over the (d, v0) pairs still iterating.
 Why it works (docs/model.md section 6): F_N(d) = 0 at d = min(z0), where
 contact begins, and without heating F_N(d) is continuous and strictly
 increasing above it.  The elastic limit bounds it from below,
-F_N(d, v0) >= k sum_i max(d - z0_i, 0) (k = 4 G dx): summed over the
-ring, the damper terms k (tau/dt)(w_i - w_{i+1}) cancel, every free site
-contributes a force <= 0 to that sum, and w_i >= max(g_i, 0).  The
-inverse of that piecewise-linear curve, computed exactly from the sorted
-profile, is therefore an upper end of the bracket; the lower end,
-d = min(z0), costs no kernel call.
+F_N(d, v0) >= k sum_i max(d - z0_i, 0) (k = 4 G dx).  With
+t_i = k (w_i + (tau/dt)(w_i - w_{i+1})), a contact site has f_i >= t_i
+(eq 13, clipped at 0), a free site t_i <= 0 (its w_i = w_{i+1} exp(-dt/tau)
+gives t_i = k w_{i+1} (exp(-dt/tau) - (tau/dt)(1 - exp(-dt/tau)))), and the
+damper terms of sum_i t_i cancel around the ring (leave k (tau/dt) w_1 >= 0
+on a single asperity); so F_N >= sum_i t_i >= k sum_i w_i, and
+w_i >= max(g_i, 0).  The inverse of that piecewise-linear curve, computed
+exactly from the sorted profile, is therefore an upper end of the bracket;
+the lower end, d = min(z0), costs no kernel call.  (With heating tau
+differs between sites, the damper terms no longer cancel and the bound
+fails -- by a factor of 1000 at high speed -- so the upper end is expanded
+until it brackets.)
 
 With heating the site viscosities depend on v0 and the slope only, yet
-F_N(d) is not continuous: a site that starts to touch at zero
-interference switches the viscosity of the material behind it (its own
-heated one, "carried") or meets the chain with a force that does not
-start at 0 (a hot site's damper, both modes).  F_N then jumps -- upwards
-in "ambient" mode, both ways in "carried" mode, where F_N(d) is not even
-monotone at high speed.  A load inside a jump has no steady state; the
-iteration then converges to the jump and reports it (``load_attained``
-False).  In "carried" mode a load may also be carried at several
-indentations; the iteration returns one of them, the same one for the
-same case whatever the grid.
+F_N(d) is not continuous (measured; docs/model.md section 6 states
+continuity, which holds for the isothermal chain).  Material reaches a
+site still relaxing at the rate of the viscosity it carries (ambient, or
+that of its last contact); when the site starts to touch, its force
+f = k (g + (tau_i/dt)(g - w_prev)) uses the site's own, hotter tau_i, whose
+weaker damper does not balance that relaxation, so f starts above 0: F_N
+jumps upwards.  In "carried" mode the touching site also hands its own
+viscosity to the material behind it, so F_N can jump downwards too and
+is not monotone at high speed.  A load inside a jump has no steady state;
+the iteration then converges to the jump and reports it
+(``load_attained`` False).  In "carried" mode a load may also be carried
+at several indentations; the iteration returns one of them, the same one
+for the same case whatever the grid.
 """
 
 from __future__ import annotations
@@ -174,7 +183,7 @@ def steady_state_at_load(
 
     # Lanes in column order, as steady_state: lane a + nf*b is (load[a], v[b]).
     target = np.tile(load, v.size)
-    lane_v = np.repeat(np.arange(v.size), load.size)
+    lane_v = np.repeat(np.arange(1, v.size + 1, dtype=np.int32), load.size)  # 1-based
     k = 4.0 * material.shear_modulus * dx
 
     def evaluate(d, lanes):

@@ -212,6 +212,16 @@ def test_heated_load_control(rough, mode):
             if not ok[a, b]:
                 below, above = sorted(at.normal_force[:, 0])[0], sorted(at.normal_force[:, 0])[-1]
                 assert below < loads[a] < above
+    # "ambient": F_N(d) only jumps upwards, so a load it carries is carried at
+    # one d alone, and the round trip gives that d back
+    if mode == "ambient":
+        d0 = np.linspace(-1.5 * H, 2 * H, 7)
+        direct = contact.steady_state(z0, DX, d0, v, PAPER_MATERIAL, heating=mode)
+        for j in range(v.size):
+            back = contact.steady_state_at_load(z0, DX, direct.normal_force[:, j], v[j],
+                                                PAPER_MATERIAL, heating=mode)
+            assert np.all(back.load_attained)
+            np.testing.assert_allclose(back.indentation[:, 0], d0, rtol=0, atol=1e-8 * H)
     # the same model without heating is the isothermal load control, bit for bit
     cold = Material(10e6, 1e4, conductivity=0.013, alpha=0.0)
     iso = contact.steady_state_at_load(z0, DX, loads, v, MAT)
