@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from pyfric import Material, cone, contact, estimates, surface
-from reference import chain_three_pass
+from reference import assert_state_matches, chain_from_rest
 
 MAT = Material(shear_modulus=10e6, viscosity=1e4)
 H, L, N = 0.5e-6, 0.01, 5000
@@ -16,28 +16,121 @@ def rough():
     return surface.self_affine(N, L, H, 0.7, realizations=8, seed=2024)
 
 
-@pytest.mark.parametrize("start", [0, 1234, 4999])
-def test_one_pass_equals_three_passes_from_rest(rough, start):
-    z0 = rough[0][:1500]  # a shorter ring keeps the Python loop quick
-    dx = DX
+# Rings for the pure-NumPy reference: the first RING sites of every
+# realization of `rough` (short enough to keep its Python loop over sites
+# quick).  Each realization has its own deepest site: on some the minimum
+# is flat (its neighbours in contact too), on others it is not.
+RING = 1500
+
+
+def _rings(rough):
+    return np.ascontiguousarray(rough[:, :RING])
+
+
+def _reference(rings, d, v, start=0):
+    return chain_from_rest(rings, DX, d, v, MAT.shear_modulus, MAT.viscosity, start=start)
+
+
+@pytest.mark.parametrize("start", [0, 1234, RING - 1])
+def test_one_pass_equals_sweep_from_rest(rough, start):
+    """The one-pass steady state (docs/model.md section 3) on every ring.
+
+    Up to 100 m/s (tau/dt = 5e4): at high speed the material leaves the
+    deepest site compressed and stays free for hundreds of sites, so a
+    start state taken at a neighbour of the deepest site is wrong unless
+    the minimum happens to be flat.
+    """
+    rings = _rings(rough)
     d_grid = np.array([0.0, 0.2e-6, 0.8e-6, 2e-6])
-    v_grid = np.array([0.0, 1e-4, 3e-3, 0.1, 5.0])
-    res = contact.steady_state(z0, dx, d_grid, v_grid, MAT)
-    for a, d in enumerate(d_grid):
-        for b, v in enumerate(v_grid):
-            ref = chain_three_pass(z0, dx, d, v, MAT.shear_modulus, MAT.viscosity,
-                                   start=start % len(z0))
-            scale = max(ref["fn"], 1e-300)
-            assert res.normal_force[a, b] == pytest.approx(ref["fn"], rel=1e-12, abs=1e-12 * scale)
-            assert res.tangential_force[a, b] == pytest.approx(abs(ref["fxs"]), rel=1e-12,
-                                                               abs=1e-12 * scale * 1e-2)
-            assert res.contact_count[a, b] == ref["nc"]
-    # the profile mode is the same steady state, site by site
-    p = contact.steady_profile(z0, dx, 0.2e-6, 3e-3, MAT)
-    ref = chain_three_pass(z0, dx, 0.2e-6, 3e-3, MAT.shear_modulus, MAT.viscosity, start=start % len(z0))
-    np.testing.assert_allclose(-p.elastomer, ref["w"], rtol=1e-12, atol=1e-12 * 0.2e-6)
-    np.testing.assert_allclose(p.force, ref["f"], rtol=1e-12, atol=1e-12 * ref["f"].max())
-    assert p.contact.sum() == ref["nc"]
+    v_grid = np.array([0.0, 1e-4, 3e-3, 0.1, 5.0, 30.0, 100.0])
+    ref = _reference(rings, d_grid, v_grid, start=start)
+    for r, z0 in enumerate(rings):
+        assert_state_matches(contact.steady_state(z0, DX, d_grid, v_grid, MAT), ref, r)
+
+
+def test_partial_contact_slope_count_and_profile(rough):
+    """gradz_cont (eq 23), N_cont and every per-site output at partial contact.
+
+    Where only part of the ring touches, the RMS slope over the contact
+    sites differs from that over all sites; both are computed here
+    directly from the reference's contact sites.
+    """
+    rings = _rings(rough)
+    d_grid = np.array([0.0, 0.2e-6])
+    v_grid = np.array([0.0, 2e-3, 5.0])
+    ref = _reference(rings, d_grid, v_grid, start=700)
+    fraction = ref["nc"] / RING
+    # partial contact in most cases (some rings do not reach d = 0 at all)
+    assert np.count_nonzero((fraction > 0.02) & (fraction < 0.5)) >= 20
+    for r, z0 in enumerate(rings):
+        slope = (np.roll(z0, -1) - z0) / DX
+        res = contact.steady_state(z0, DX, d_grid, v_grid, MAT)
+        for a, d in enumerate(d_grid):
+            for b, v in enumerate(v_grid):
+                touch = ref["contact"][r, a, b]
+                assert res.contact_count[a, b] == np.count_nonzero(touch)
+                p = contact.steady_profile(z0, DX, d, v, MAT)
+                if not touch.any():
+                    assert np.isnan(res.contact_rms_slope[a, b]) and np.all(p.force == 0)
+                    continue
+                gradz_cont = np.sqrt(np.mean(slope[touch] ** 2))
+                assert res.contact_rms_slope[a, b] == pytest.approx(gradz_cont, rel=1e-12)
+                if touch.mean() < 0.9:
+                    assert abs(gradz_cont / np.sqrt(np.mean(slope**2)) - 1) > 1e-3
+                np.testing.assert_array_equal(p.contact, touch)
+                np.testing.assert_array_equal(p.x, np.arange(RING) * DX)
+                np.testing.assert_array_equal(p.rigid, z0 - d)
+                np.testing.assert_allclose(-p.elastomer, ref["w"][r, a, b], rtol=1e-12,
+                                           atol=1e-12 * (d - z0.min()))
+                np.testing.assert_allclose(p.force, ref["f"][r, a, b], rtol=1e-12,
+                                           atol=1e-12 * ref["f"][r, a, b].max())
+                assert np.all(p.temperature_rise == 0)
+                # the profile is the steady state whose totals steady_state gives
+                assert p.force.sum() == pytest.approx(res.normal_force[a, b], rel=1e-12)
+                assert abs(np.sum(p.force * slope)) == pytest.approx(
+                    res.tangential_force[a, b], rel=1e-12)
+
+
+def test_profile_forces_clip_at_zero(rough):
+    """No adhesion: a contact site whose eq 13 force is negative carries 0.
+
+    A site touches when g exceeds the free compression w e^(-dt/tau), but
+    the damper pulls (g + (tau/dt)(g - w) < 0) while g < w tau/(tau + dt);
+    since e^(-x) < 1/(1 + x), that window is open for every finite tau/dt
+    (15 here).  It opens where the rigid surface rises again just above
+    a freely relaxing elastomer.
+    """
+    rings = _rings(rough)
+    d_grid = np.array([0.0, 0.2e-6, 0.8e-6])
+    v = 0.03
+    ref = _reference(rings, d_grid, v, start=123)
+    pulled = ref["contact"] & (ref["push"] < 0)
+    assert pulled.sum() >= 10
+    # the clip changes the totals well beyond rounding (3e-4 of F_N at most)
+    with np.errstate(invalid="ignore"):
+        assert np.nanmax(1 - ref["push"].sum(axis=-1) / ref["fn"]) > 1e-4
+    for r, z0 in enumerate(rings):
+        for a, d in enumerate(d_grid):
+            p = contact.steady_profile(z0, DX, d, v, MAT)
+            assert np.all(p.contact[pulled[r, a, 0]])
+            assert np.all(p.force[pulled[r, a, 0]] == 0.0)
+            np.testing.assert_allclose(p.force, ref["f"][r, a, 0], rtol=1e-12,
+                                       atol=1e-12 * ref["f"][r, a, 0].max())
+
+
+def test_reference_sweeps_until_its_state_repeats(rough):
+    # the reference's own convergence: from rest, the first pass is a
+    # transient; it stops when a pass leaves the state it found
+    rings = _rings(rough)[:2]
+    d, v = np.array([0.0, 1e-6]), np.array([1e-3, 100.0])
+    ref = _reference(rings, d, v, start=5)
+    assert ref["passes"] >= 2
+    with pytest.raises(RuntimeError, match="periodic"):
+        chain_from_rest(rings, DX, d, v, MAT.shear_modulus, MAT.viscosity, max_passes=1)
+    # and its answer does not depend on where it starts
+    other = _reference(rings, d, v, start=1001)
+    np.testing.assert_allclose(other["fn"], ref["fn"], rtol=1e-13)
+    np.testing.assert_array_equal(other["contact"], ref["contact"])
 
 
 @pytest.mark.parametrize("vc", [0.1, 0.2, 0.5, 0.8, 0.95, 1.0, 1.5, 3.0])

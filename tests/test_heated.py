@@ -4,10 +4,25 @@ import numpy as np
 import pytest
 
 from pyfric import PAPER_MATERIAL, Material, cone, contact, surface, thermal
+from reference import assert_state_matches, chain_from_rest
 
 H, L, N = 0.5e-6, 0.01, 5000
 DX = L / N
 C, D = 0.1, 1e-6  # cone slope and indentation
+
+# Periodic rings of RING sites (the paper's dx) for the pure-NumPy reference.
+RING = 1000
+# chi = 1 (l_t = h): heating dominates at 100x lower speeds than with the
+# paper's chi = 0.0089, where the free relaxation between contacts matters.
+HOT = Material(PAPER_MATERIAL.shear_modulus, PAPER_MATERIAL.viscosity,
+               conductivity=PAPER_MATERIAL.conductivity * PAPER_MATERIAL.chi(H),
+               alpha=PAPER_MATERIAL.alpha)
+# From light contact (d = 0: a half to a fifth of the sites touch at low
+# speed, a few sites at 100 m/s in "ambient") to full contact; from the
+# elastic limit to speeds where xi = alpha dT reaches 8-15 (chi vH^2 up to
+# 4e3 with the paper's chi, 4e5 with chi = 1).
+D_GRID = np.array([0.0, 0.05, 0.3, 1.0, 4.0]) * H
+V_GRID = np.array([0.0, 1e-4, 3e-3, 0.1, 1.0, 10.0, 100.0])
 
 
 def cone_material(chi):
@@ -20,6 +35,58 @@ def cone_material(chi):
 @pytest.fixture(scope="module")
 def rough():
     return surface.self_affine(N, L, H, 0.7, realizations=40, seed=77)
+
+
+@pytest.fixture(scope="module")
+def rings():
+    return surface.self_affine(RING, RING * DX, H, 0.7, realizations=6, seed=16)
+
+
+def _reference(rings, mat, mode, d=D_GRID, v=V_GRID, start=377):
+    return chain_from_rest(rings, DX, d, v, mat.shear_modulus, mat.viscosity,
+                           alpha=mat.alpha, conductivity=mat.conductivity,
+                           heating=mode, start=start)
+
+
+@pytest.mark.parametrize("mode", ["carried", "ambient"])
+@pytest.mark.parametrize("mat", [PAPER_MATERIAL, HOT], ids=["paper", "chi1"])
+def test_heated_one_pass_equals_sweep_from_rest(rings, mat, mode):
+    """The heated one-pass steady state (docs/model.md sections 3, 4).
+
+    Against a sweep around each ring from an arbitrary start with
+    undeformed, never-heated material, until the state repeats: the
+    start state of the one pass (the deepest site's decay factor) and the
+    free steps (the last contact's decay factor, or the ambient one) are
+    both checked, along with every total.
+    """
+    ref = _reference(rings, mat, mode)
+    fraction = ref["nc"] / RING
+    assert fraction[:, 0].max() < 0.7 and np.all(fraction[:, -1, :3] == 1)  # light to full
+    assert ref["ximax"][..., -1].min() > 7  # heating dominates
+    for r, z0 in enumerate(rings):
+        res = contact.steady_state(z0, DX, D_GRID, V_GRID, mat, heating=mode)
+        assert res.heating == mode
+        assert_state_matches(res, ref, r, alpha=mat.alpha)
+
+
+@pytest.mark.parametrize("mode", ["carried", "ambient"])
+def test_heated_profile_site_by_site(rings, mode):
+    """steady_profile: every site's state against the reference (light contact)."""
+    d_grid, v_grid = D_GRID[:2], np.array([3e-3, 1.0, 30.0])
+    ref = _reference(rings, HOT, mode, d=d_grid, v=v_grid, start=0)
+    assert 0 < ref["nc"].min() and ref["nc"].max() < 0.7 * RING
+    assert np.any(ref["contact"] & (ref["push"] < 0))  # the clip at 0 acts somewhere
+    for r, z0 in enumerate(rings):
+        for a, d in enumerate(d_grid):
+            for b, v in enumerate(v_grid):
+                p = contact.steady_profile(z0, DX, d, v, HOT, heating=mode)
+                np.testing.assert_array_equal(p.contact, ref["contact"][r, a, b])
+                np.testing.assert_allclose(-p.elastomer, ref["w"][r, a, b], rtol=1e-12,
+                                           atol=1e-12 * (d - z0.min()))
+                np.testing.assert_allclose(p.force, ref["f"][r, a, b], rtol=1e-12,
+                                           atol=1e-12 * ref["f"][r, a, b].max())
+                np.testing.assert_allclose(p.temperature_rise, ref["xi"][r, a, b] / HOT.alpha,
+                                           rtol=1e-12, atol=0)
 
 
 def test_no_heating_is_the_isothermal_model(rough):
