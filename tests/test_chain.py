@@ -224,6 +224,18 @@ def test_limits(rough):
     assert plateau == pytest.approx(1.43, abs=0.06)
 
 
+def test_eq64_follows_the_simulation(rough):
+    # docs/model.md section 3: eq 64 follows the simulation within about
+    # 15 % from vH = 0.1 to 100 (here at most 14.8 % of eq 64, for every dbar)
+    gradz = surface.rms_slope_exact(N, L, H, 0.7)
+    dbar = np.array([0.05, 0.3, 1.0, 3.0])
+    v_h = np.logspace(-1, 2, 7)
+    mus = np.array([contact.steady_state_dimensionless(z, DX, dbar, v_h, MAT, rms_height=H,
+                                                       rms_slope=gradz).mu for z in rough])
+    simulated = np.nanmean(mus, axis=0) / gradz
+    np.testing.assert_allclose(simulated, estimates.eq64(v_h, dbar[:, None]), rtol=0.16)
+
+
 def test_no_contact_and_elastic_limit(rough):
     z0 = rough[2]
     below = -z0.min() * 0  # d = 0 still touches (mean line); go under the lowest point
