@@ -1,0 +1,433 @@
+#!/usr/bin/env python3
+"""Mutation testing of the unit suite: deliberate bugs, one at a time.
+
+Not part of CI.  Each entry of MUTANTS below is a bug that changes a
+result (a sign, an index, a factor, a modelling choice): the file it goes
+in, an exact snippet of that file, its replacement and one line saying
+what the bug is.  For each, the script writes the bug into a scratch copy
+of the current working tree (uncommitted edits included), rebuilds the
+kernels there if a Fortran file changed, runs the unit tests (``tests/``,
+not the notebooks) and restores the file.  A mutant is
+
+- killed     some test failed (the first failure is shown), or the suite
+             crashed or timed out;
+- SURVIVED   every test passed: a test is missing (or the mutant does not
+             change any result: then remove it from the list);
+- stale      its snippet is no longer in the file (or is not unique): the
+             code it targeted has changed.
+
+KEEP THE LIST CURRENT.  The kernels are being changed (the heated path is
+being restructured for speed, load control and light contact are being
+added): when a snippet goes stale, rewrite the mutant against the new
+code rather than dropping it, and add mutants for new code.  A stale
+mutant tests nothing.
+
+The scratch tree (default ``build/mutants/`` of the repository, which git
+ignores) is reused between runs: ``src/`` is the copy (only changed files
+are rewritten, so ninja rebuilds only what changed), ``build/`` its meson
+build directory, ``venv/`` a virtual environment without packages of its
+own that sees ``src/`` and the project's ``.venv`` site-packages (never the
+project's editable install).  Each Fortran mutant costs one incremental
+rebuild of the file it touches, and one more to restore it.
+
+Usage (from the repository, with the project's .venv set up)::
+
+    .venv/bin/python tools/mutants.py               # every mutant
+    .venv/bin/python tools/mutants.py --list        # the list only
+    .venv/bin/python tools/mutants.py carried-decay-own-site start-site-plus-one
+
+Exit status 0 when every mutant that applied was killed, 1 otherwise.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+CHAIN = "fortran/pyfric_chain.f90"
+THERMAL_F90 = "fortran/pyfric_thermal.f90"
+SURFACE_F90 = "fortran/pyfric_surface.f90"
+
+
+@dataclass(frozen=True)
+class Mutant:
+    name: str
+    path: str  # relative to the repository
+    old: str   # exact snippet, unique in the file
+    new: str
+    why: str
+
+
+MUTANTS = [
+    # --- the five survivors of issue 16 -----------------------------------
+    Mutant("carried-decay-own-site", CHAIN,
+           "        wf = w * ec\n", "        wf = w * decay\n",
+           "heated free step uses each site's own decay factor, not the last contact's"),
+    Mutant("start-decay-ambient", CHAIN,
+           "            ec = decay_i0\n", "            ec = decay0\n",
+           "heated periodic start state takes the ambient decay, not the deepest site's"),
+    Mutant("start-site-plus-one", CHAIN,
+           "if (periodic) i0 = deepest_site(n, z0)",
+           "if (periodic) i0 = modulo(deepest_site(n, z0), n) + 1",
+           "one-pass sweep starts at the deepest site's neighbour i0+1"),
+    Mutant("start-site-minus-one", CHAIN,
+           "if (periodic) i0 = deepest_site(n, z0)",
+           "if (periodic) i0 = modulo(deepest_site(n, z0) - 2, n) + 1",
+           "one-pass sweep starts at the deepest site's neighbour i0-1"),
+    Mutant("slope-cont-over-all-sites", "pyfric/contact.py",
+           "np.sqrt(s2 / np.maximum(nc, 1))", "np.sqrt(s2 / z0.size)",
+           "contact_rms_slope (eq 23) averaged over all sites, not the contact sites"),
+    # --- the chain: signs, factors, the clip, the decay --------------------
+    Mutant("iso-damper-sign", CHAIN,
+           "p = merge(max(g + ratio(l) * (g - w(l)), 0.0_dp), 0.0_dp, g > wf)",
+           "p = merge(max(g - ratio(l) * (g - w(l)), 0.0_dp), 0.0_dp, g > wf)",
+           "isothermal eq 13: damper force with the wrong sign"),
+    Mutant("heated-damper-sign", CHAIN,
+           "p = c * max(g + ratio * (g - w), 0.0_dp)",
+           "p = c * max(g + ratio * (w - g), 0.0_dp)",
+           "heated eq 13: damper force with the wrong sign"),
+    Mutant("iso-no-clip", CHAIN,
+           "p = merge(max(g + ratio(l) * (g - w(l)), 0.0_dp), 0.0_dp, g > wf)",
+           "p = merge(g + ratio(l) * (g - w(l)), 0.0_dp, g > wf)",
+           "isothermal contact force not clipped at 0 (adhesion)"),
+    Mutant("heated-no-clip", CHAIN,
+           "p = c * max(g + ratio * (g - w), 0.0_dp)",
+           "p = c * (g + ratio * (g - w))",
+           "heated contact force not clipped at 0 (adhesion)"),
+    Mutant("spring-constant-2G", CHAIN,
+           "k = 4.0_dp * shear_modulus * dx", "k = 2.0_dp * shear_modulus * dx",
+           "spring constant 2 G dx instead of the MDR 4 G dx"),
+    Mutant("decay-implicit-euler", CHAIN,
+           "decay = exp(-1.0_dp / ratio)", "decay = ratio / (1.0_dp + ratio)",
+           "free step (eq 18) by implicit Euler instead of the exact exponential"),
+    Mutant("decay-cutoff-early", CHAIN,
+           "if (ratio > 1.0_dp / 230.0_dp)", "if (ratio > 1.0_dp / 2.3_dp)",
+           "free decay set to 0 from dt/tau = 2.3 on (factor 0.1), not 230"),
+    Mutant("wrap-slope-sign", CHAIN,
+           "slope(n) = (z0(1) - z0(n)) / dx", "slope(n) = (z0(n) - z0(1)) / dx",
+           "periodic forward slope of the last site with the wrong sign"),
+    Mutant("backward-slopes", CHAIN,
+           "        slope(1:n - 1) = (z0(2:n) - z0(1:n - 1)) / dx\n"
+           "        if (periodic) then\n"
+           "            slope(n) = (z0(1) - z0(n)) / dx\n",
+           "        slope(2:n) = (z0(2:n) - z0(1:n - 1)) / dx\n"
+           "        if (periodic) then\n"
+           "            slope(1) = (z0(1) - z0(n)) / dx\n",
+           "backward instead of forward slopes (eqs 14, 20, 23)"),
+    Mutant("deepest-is-highest", CHAIN,
+           "i0 = minloc(z0, dim=1)", "i0 = maxloc(z0, dim=1)",
+           "one-pass sweep starts at the highest site, not the deepest"),
+    Mutant("slopes-not-in-visiting-order", CHAIN,
+           "        ss = slope(order)\n", "        ss = slope\n",
+           "grid sweep pairs site i's state with another site's slope"),
+    Mutant("heated-start-decay-first-site", CHAIN,
+           "call start_state(periodic, d - zs(n), decay(n), decay0, w, ec)",
+           "call start_state(periodic, d - zs(n), decay(1), decay0, w, ec)",
+           "heated grid start state takes the first visited site's decay, not the deepest's"),
+    Mutant("profile-slopes-not-in-visiting-order", CHAIN,
+           "call site_rates(n, slope(order), v, dx,", "call site_rates(n, slope, v, dx,",
+           "heated profile: site rates from another site's slope"),
+    Mutant("heated-fx-abs-slope", CHAIN,
+           "pxs(l) = pxs(l) + p * ss(step)", "pxs(l) = pxs(l) + p * abs(ss(step))",
+           "heated eq 20: F_x sums f*|slope|"),
+    Mutant("iso-s2-all-sites", CHAIN,
+           "s2(l) = s2(l) + c * si2", "s2(l) = s2(l) + si2",
+           "isothermal eq 23 sums slope^2 over every site"),
+    # --- temperature ---------------------------------------------------------
+    Mutant("phi-linear-in-v", CHAIN,
+           "heat_coef * v**2 * slope**2", "heat_coef * v * slope**2",
+           "phi = 2 alpha eta0 v0 s^2/lambda (v0 not squared)"),
+    Mutant("activation-sign", CHAIN,
+           "viscosity * exp(-xi)", "viscosity * exp(xi)",
+           "heating raises the viscosity (eta0 exp(+xi))"),
+    Mutant("ambient-ignored", CHAIN,
+           "if (ambient) decay = decay0", "if (.false.) decay = decay0",
+           "heating='ambient' relaxes with the last contact's viscosity"),
+    Mutant("heated-as-isothermal", CHAIN,
+           "heated = any(xi /= 0.0_dp) .or. any(decay /= decay0)", "heated = .false.",
+           "heated velocities of the grid go to the isothermal sweep"),
+    Mutant("ximax-all-sites", CHAIN,
+           "ximax(l) = max(ximax(l), c * xi(step))", "ximax(l) = max(ximax(l), xi(step))",
+           "max temperature rise over every site, not the contact sites"),
+    Mutant("xi-at-free-sites", CHAIN,
+           "xi(order) = xs * cs", "xi(order) = xs",
+           "profile reports a temperature rise at free sites"),
+    Mutant("mean-dT-over-all-sites", "pyfric/contact.py",
+           "xisum / np.maximum(nc, 1) / material.alpha", "xisum / z0.size / material.alpha",
+           "mean temperature rise averaged over all sites"),
+    Mutant("heat-coefficient-no-2", "pyfric/material.py",
+           "return 2.0 * self.alpha * self.viscosity / self.conductivity",
+           "return self.alpha * self.viscosity / self.conductivity",
+           "heat coefficient alpha eta0/lambda (factor 2 of eq 49 lost)"),
+    Mutant("newton-step-damped", THERMAL_F90,
+           "w = w - w / (1.0_dp + w) * (w - log(phi / w))",
+           "w = w - w / (2.0_dp + w) * (w - log(phi / w))",
+           "Lambert W: a damped Newton step, not converged in 3 steps"),
+    Mutant("winitzki-guess-dropped", THERMAL_F90,
+           "w = l1 * (1.0_dp - log(1.0_dp + l1) / (2.0_dp + l1))", "w = l1",
+           "Lambert W: Newton from log(1 + phi), 3 steps not enough"),
+    Mutant("cone-eq46-denominator", "pyfric/thermal.py",
+           "return (4.0 * v - v2) / (2.0 + v2)", "return (4.0 * v - v2) / (2.0 + v)",
+           "eq 46 with 2 + vc in the denominator"),
+    Mutant("cone-eq41", "pyfric/cone.py",
+           "pref * np.where(vc < 1.0, 2.0 + vc**2,", "pref * np.where(vc < 1.0, 2.0 + vc,",
+           "cone normal force (eq 41) with 2 + vc"),
+    Mutant("eq64-dbar-inverted", "pyfric/estimates.py",
+           "(v_h / dbar) ** -2.0", "(v_h * dbar) ** -2.0",
+           "eq 64's large-indentation term vH*dbar instead of vH/dbar"),
+    # --- surfaces and axes ---------------------------------------------------
+    Mutant("surface-amplitude-exponent", SURFACE_F90,
+           "amp(k) = real(k, dp)**(-(hurst + 0.5_dp))", "amp(k) = real(k, dp)**(-(hurst + 1.0_dp))",
+           "spectrum amplitude k^(-H-1) instead of k^(-H-1/2)"),
+    Mutant("surface-nyquist-sign", SURFACE_F90,
+           "sign(amp(m), cos(phases(m, r)))", "sign(amp(m), sin(phases(m, r)))",
+           "Nyquist coefficient's sign from sin(theta), not cos(theta)"),
+    Mutant("v_h-conversion-swapped", "pyfric/material.py",
+           "return v_h * self.shear_modulus * rms_height / (self.viscosity * rms_slope)",
+           "return v_h * self.shear_modulus * rms_slope / (self.viscosity * rms_height)",
+           "vH -> v0 with h and gradz swapped"),
+    # --- the sweep's reduction over realizations ----------------------------
+    Mutant("sweep-chunk-seeds", "pyfric/sweeps.py",
+           "seed=spec.seed, first_realization=r0)", "seed=spec.seed, first_realization=0)",
+           "every chunk of a sweep starts again from realization 0"),
+    Mutant("sweep-sem-ddof0", "pyfric/sweeps.py",
+           "np.nanstd(a, axis=1, ddof=1)", "np.nanstd(a, axis=1, ddof=0)",
+           "standard error from the biased standard deviation"),
+    Mutant("sweep-mean-over-all", "pyfric/sweeps.py",
+           "mean = np.nanmean(a, axis=1)", "mean = np.nan_to_num(a).mean(axis=1)",
+           "ensemble mean counts realizations without contact as 0 "
+           "(reachable with d < 0 only: issue 16 item 4)"),
+    Mutant("sweep-sem-over-all", "pyfric/sweeps.py",
+           "/ np.sqrt(np.maximum(k, 1))", "/ np.sqrt(a.shape[1])",
+           "standard error divides by all realizations, not those in contact "
+           "(reachable with d < 0 only: issue 16 item 4)"),
+    Mutant("sweep-n-contact-all", "pyfric/sweeps.py",
+           'count = (full["contact_fraction"] > 0).sum(axis=1)',
+           'count = np.isfinite(full["contact_fraction"]).sum(axis=1)',
+           "n_contact counts every realization "
+           "(reachable with d < 0 only: issue 16 item 4)"),
+]
+
+
+# --------------------------------------------------------------------------
+# The scratch tree
+# --------------------------------------------------------------------------
+
+def _run(cmd, **kw):
+    return subprocess.run(cmd, check=True, text=True, capture_output=True, **kw)
+
+
+def working_tree_files(repo: Path) -> list[str]:
+    """Tracked and untracked-but-not-ignored files, as they are on disk."""
+    out = _run(["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
+               cwd=repo).stdout
+    return sorted(f for f in set(out.split("\0")) if f and (repo / f).is_file())
+
+
+def sync_copy(repo: Path, src: Path) -> int:
+    """Copy the working tree into src, rewriting only files that differ."""
+    changed = 0
+    for rel in working_tree_files(repo):
+        a, b = repo / rel, src / rel
+        data = a.read_bytes()
+        if b.is_file() and b.read_bytes() == data:
+            continue
+        b.parent.mkdir(parents=True, exist_ok=True)
+        b.write_bytes(data)
+        shutil.copymode(a, b)
+        changed += 1
+    return changed
+
+
+class Scratch:
+    """src/ (the copy), build/ (meson), venv/ (sees src/ and the project's packages)."""
+
+    def __init__(self, repo: Path, root: Path, project_python: Path):
+        self.repo, self.root = repo, root
+        self.src, self.build, self.venv = root / "src", root / "build", root / "venv"
+        self.project_python = project_python
+        self.project_bin = project_python.parent
+        self.env = dict(os.environ, PATH=f"{self.project_bin}{os.pathsep}{os.environ['PATH']}")
+        self.python = self.venv / "bin" / "python"
+
+    def prepare(self):
+        self.src.mkdir(parents=True, exist_ok=True)
+        n = sync_copy(self.repo, self.src)
+        print(f"scratch copy {self.src}: {n} file(s) updated", flush=True)
+        if not (self.build / "build.ninja").exists():
+            _run([str(self.project_bin / "meson"), "setup", str(self.build), str(self.src)],
+                 env=self.env)
+        if not self.python.exists():
+            _run([str(self.project_python), "-m", "venv", "--without-pip", str(self.venv)])
+        site = _run([str(self.python), "-c",
+                     "import sysconfig; print(sysconfig.get_paths()['purelib'])"]).stdout.strip()
+        project_site = _run([str(self.project_python), "-c",
+                             "import sysconfig; print(sysconfig.get_paths()['purelib'])"]
+                            ).stdout.strip()
+        # Plain paths: the project's site-packages is searched, but its .pth
+        # files (the editable install of the project itself) are not run.
+        Path(site, "pyfric_mutants.pth").write_text(f"{self.src}\n{project_site}\n")
+
+    def rebuild(self) -> tuple[bool, float, str]:
+        t = time.perf_counter()
+        p = subprocess.run([str(self.project_bin / "ninja"), "-C", str(self.build)],
+                           env=self.env, text=True, capture_output=True)
+        elapsed = time.perf_counter() - t
+        if p.returncode == 0:
+            self._link_built_modules()
+        return p.returncode == 0, elapsed, p.stdout + p.stderr
+
+    def _link_built_modules(self):
+        # The compiled extension and the generated _build_info.py live in
+        # the build directory; the package imports them from src/pyfric.
+        for built in list((self.build / "pyfric").glob("_kernels*.so")) + [
+                self.build / "pyfric" / "_build_info.py"]:
+            link = self.src / "pyfric" / built.name
+            if not link.is_symlink():
+                link.unlink(missing_ok=True)
+                link.symlink_to(built)
+
+    def check_imports_scratch(self):
+        out = _run([str(self.python), "-c",
+                    "import pyfric, pyfric._kernels as k; print(pyfric.__file__); print(k.__file__)"],
+                   cwd=self.root).stdout.split()
+        for path in out:
+            if not Path(path).resolve().is_relative_to(self.root.resolve()):
+                raise SystemExit(f"mutants: the scratch venv imports {path}, not the scratch copy")
+
+    def run_tests(self, timeout: float, stop_first=True) -> tuple[str, float, str]:
+        """(outcome, seconds, detail): outcome 'passed', 'failed' or 'timeout'."""
+        cmd = [str(self.python), "-m", "pytest", "-q", "-p", "no:cacheprovider", "tests"]
+        if stop_first:
+            cmd.insert(3, "-x")
+        t = time.perf_counter()
+        # No .pyc files: a mutant and its restored original can have the same
+        # size and the same mtime second, and the mutant's bytecode would stay.
+        env = dict(self.env, PYTHONDONTWRITEBYTECODE="1")
+        proc = subprocess.Popen(cmd, cwd=self.src, env=env, stdout=subprocess.PIPE,
+                                stderr=subprocess.STDOUT, text=True, start_new_session=True)
+        try:
+            out, _ = proc.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)  # the suite and the pools it started
+            proc.communicate()
+            return "timeout", time.perf_counter() - t, f"no result after {timeout:.0f} s"
+        elapsed = time.perf_counter() - t
+        if proc.returncode == 0:
+            return "passed", elapsed, ""
+        failed = re.findall(r"^(?:FAILED|ERROR) (\S+)", out, flags=re.M)
+        if failed:
+            detail = failed[0] if stop_first else f"{len(failed)} failed, first {failed[0]}"
+        elif proc.returncode < 0:
+            detail = f"crashed ({signal.Signals(-proc.returncode).name})"
+        else:
+            tail = [line for line in out.strip().splitlines() if line.strip()]
+            detail = f"pytest exit {proc.returncode}: {tail[-1] if tail else ''}"
+        return "failed", elapsed, detail
+
+
+# --------------------------------------------------------------------------
+# Running the mutants
+# --------------------------------------------------------------------------
+
+def apply(src: Path, m: Mutant) -> str | None:
+    """Write mutant m into the scratch copy; the original text, None if stale."""
+    path = src / m.path
+    text = path.read_text()
+    if text.count(m.old) != 1:
+        return None
+    path.write_text(text.replace(m.old, m.new))
+    return text
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("names", nargs="*", help="run only these mutants")
+    parser.add_argument("--list", action="store_true", help="print the mutants and exit")
+    parser.add_argument("--scratch", type=Path, help="scratch directory (default build/mutants)")
+    parser.add_argument("--all", action="store_true",
+                        help="run the whole suite for each mutant and count the failing "
+                             "tests (default: stop at the first failure)")
+    parser.add_argument("--python", type=Path,
+                        help="the project's Python (default .venv/bin/python of the repository)")
+    args = parser.parse_args(argv)
+
+    names = [m.name for m in MUTANTS]
+    assert len(set(names)) == len(names), "mutant names must be unique"
+    if args.list:
+        for m in MUTANTS:
+            print(f"{m.name:32s} {m.path:28s} {m.why}")
+        return 0
+    unknown = set(args.names) - set(names)
+    if unknown:
+        parser.error(f"unknown mutant(s): {', '.join(sorted(unknown))}")
+    chosen = [m for m in MUTANTS if not args.names or m.name in args.names]
+
+    repo = Path(_run(["git", "rev-parse", "--show-toplevel"],
+                     cwd=Path(__file__).resolve().parent).stdout.strip())
+    python = args.python or repo / ".venv" / "bin" / "python"
+    if not python.exists():
+        parser.error(f"{python} not found: run `make setup` first, or pass --python")
+    scratch = Scratch(repo, (args.scratch or repo / "build" / "mutants").resolve(), python.absolute())
+    scratch.prepare()
+
+    ok, t_build, log = scratch.rebuild()
+    if not ok:
+        print(log)
+        raise SystemExit("mutants: the unmutated scratch copy does not build")
+    scratch.check_imports_scratch()
+    outcome, t_tests, detail = scratch.run_tests(timeout=1800)
+    print(f"unmutated: build {t_build:.1f} s, tests {t_tests:.1f} s, {outcome} {detail}", flush=True)
+    if outcome != "passed":
+        raise SystemExit("mutants: the unit tests fail without any mutant; fix that first")
+    timeout = 3 * t_tests + 120
+
+    rows = []
+    for m in chosen:
+        original = apply(scratch.src, m)
+        if original is None:
+            rows.append((m, "stale", 0.0, 0.0, "snippet not found (or not unique)"))
+        else:
+            try:
+                ok, t_build, log = scratch.rebuild()
+                if not ok:
+                    status, t_tests, detail = "build error", 0.0, "the mutant does not compile"
+                else:
+                    outcome, t_tests, detail = scratch.run_tests(timeout, stop_first=not args.all)
+                    status = "SURVIVED" if outcome == "passed" else "killed"
+                    if outcome == "timeout":
+                        detail = "timeout: " + detail
+            finally:
+                (scratch.src / m.path).write_text(original)
+            rows.append((m, status, t_build, t_tests, detail))
+        row = rows[-1]
+        print(f"  {m.name:32s} {row[1]:9s} build {row[2]:5.1f} s  tests {row[3]:5.1f} s  {row[4]}",
+              flush=True)
+    scratch.rebuild()  # leave the scratch build unmutated for the next run
+
+    print()
+    print(f"| {'mutant':32s} | {'file':28s} | {'result':9s} | build s | tests s | "
+          f"first failure / note")
+    print(f"|{'-' * 34}|{'-' * 30}|{'-' * 11}|---------|---------|---------------------")
+    for m, status, tb, tt, detail in rows:
+        print(f"| {m.name:32s} | {m.path:28s} | {status:9s} | {tb:7.1f} | {tt:7.1f} | {detail}")
+    print()
+    for m, *_ in rows:
+        print(f"  {m.name}: {m.why}")
+    counts = {s: sum(1 for r in rows if r[1] == s) for s in ("killed", "SURVIVED", "stale", "build error")}
+    print()
+    print(", ".join(f"{v} {k}" for k, v in counts.items() if v or k in ("killed", "SURVIVED")),
+          f"of {len(rows)} mutants")
+    return 0 if counts["SURVIVED"] == 0 and counts["build error"] == 0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
