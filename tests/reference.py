@@ -40,7 +40,10 @@ def chain_from_rest(profiles, dx, indentation, velocity, shear_modulus, viscosit
     ending on ``start``, pass after pass, until the state leaving ``start``
     equals the state that entered the pass, bit for bit: that pass is then
     the periodic steady state, whatever the number of passes it took.  No
-    pass count is assumed; RuntimeError after ``max_passes``.
+    pass count is assumed; RuntimeError after ``max_passes``.  (A contact
+    sets the whole state, w = g and e, exactly, so the pass after one in
+    which every lane touched repeats it, however slowly the material
+    relaxes in between; the loop checks rather than relies on that.)
 
     Per site i, with the state (w, e) of the material arriving from i+1
     (w the compression, e the decay factor of its free relaxation):
