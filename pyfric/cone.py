@@ -19,7 +19,7 @@ __all__ = ["mu_over_c", "normal_force", "tangential_force", "profile", "simulate
 
 
 def normal_force(vc, shear_modulus, indentation, slope):
-    """|F_N| in N of eqs 41 (vc < 1) and 44 (vc > 1) for the 1-D model.
+    """``|F_N|`` in N of eqs 41 (vc < 1) and 44 (vc > 1) for the 1-D model.
 
     ``2 G d^2/c (2 + vc^2)`` below vc = 1, ``2 G d^2/c (1 + 2 vc)`` above
     (the paper prints the two with opposite signs; magnitudes count).
@@ -30,7 +30,7 @@ def normal_force(vc, shear_modulus, indentation, slope):
 
 
 def tangential_force(vc, shear_modulus, indentation, slope):
-    """|F_x| in N of eqs 42 and 44: ``2 G d^2 (4 vc - vc^2)`` or ``2 G d^2 (1 + 2 vc)``."""
+    """``|F_x|`` in N of eqs 42 and 44: ``2 G d^2 (4 vc - vc^2)`` or ``2 G d^2 (1 + 2 vc)``."""
     vc = np.asarray(vc, dtype=float)
     pref = 2.0 * shear_modulus * indentation**2
     return pref * np.where(vc < 1.0, 4.0 * vc - vc**2, 1.0 + 2.0 * vc)

@@ -40,7 +40,7 @@ class SteadyState:
     normal_force : ndarray
         F_N = sum_i f_i in N (eq 20, before it; 1-D substitute model).
     tangential_force : ndarray
-        F_x = |sum_i f_i (z0[i+1] - z0[i]) / dx| in N (eq 20).
+        ``F_x = |sum_i f_i (z0[i+1] - z0[i]) / dx|`` in N (eq 20).
     mu : ndarray
         F_x / F_N (eq 21); NaN where there is no contact.
     contact_count : ndarray of int
