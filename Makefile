@@ -27,5 +27,11 @@ test: $(STAMP)
 bench: $(STAMP)
 	python benchmarks/run.py
 
+# The documentation site into docs/_build/html (open index.html there),
+# warnings as errors.
+.PHONY: docs
+docs: $(STAMP)
+	python -m sphinx -W --keep-going -b html docs docs/_build/html
+
 clean:
 	rm -rf build $(VENV) out
