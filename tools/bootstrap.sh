@@ -32,14 +32,14 @@ die_tools() { explain "$@"; install_hint; exit 1; }
 install_hint() {
     cat >&2 <<'EOF'
 
-  pyfric needs a Fortran and a C compiler, FFTW 3 with its headers, and
-  pkg-config.  Install them with your system's package manager, then run
+  pyfric needs a Fortran and a C compiler, FFTW 3 with its headers,
+  pkg-config, and Python 3.10+ with its headers and venv module.  Install them with your system's package manager, then run
   `make setup` (or this script) again:
-    Debian, Ubuntu  sudo apt-get install gfortran libfftw3-dev pkg-config python3-venv
-    Fedora, RHEL    sudo dnf install gcc-gfortran fftw-devel pkgconf-pkg-config
+    Debian, Ubuntu  sudo apt-get install gfortran libfftw3-dev pkg-config python3-dev python3-venv
+    Fedora, RHEL    sudo dnf install gcc-gfortran fftw-devel pkgconf-pkg-config python3-devel
     Arch            sudo pacman -S gcc-fortran fftw pkgconf
-    openSUSE        sudo zypper install gcc-fortran fftw3-devel pkg-config
-    Alpine          apk add gfortran fftw-dev pkgconf
+    openSUSE        sudo zypper install gcc-fortran fftw3-devel pkg-config python3-devel
+    Alpine          apk add gfortran fftw-dev pkgconf python3-dev
     macOS           brew install gcc fftw pkg-config
     no root at all  conda create -n pyfric -c conda-forge python=3.12 \
                         fortran-compiler c-compiler fftw pkg-config
@@ -85,6 +85,15 @@ if ! command -v pkg-config >/dev/null 2>&1; then
 fi
 if ! have_fftw; then
     missing+=(libfftw3-dev); described+=("FFTW 3 with headers (pkg-config module fftw3)")
+fi
+# The extension is compiled against Python's headers, and the environment
+# needs the venv module (both separate packages for Debian's own Python).
+if ! "$python" -c 'import os, sys, sysconfig
+sys.exit(not os.path.exists(os.path.join(sysconfig.get_paths()["include"], "Python.h")))'; then
+    missing+=(python3-dev); described+=("the C headers of $python (Python.h)")
+fi
+if [ ! -x "$venv/bin/python" ] && ! "$python" -c 'import venv, ensurepip' 2>/dev/null; then
+    missing+=(python3-venv); described+=("the venv module of $python")
 fi
 
 if [ ${#missing[@]} -gt 0 ]; then
@@ -144,7 +153,8 @@ if ! python -m pip install -q --no-build-isolation -e ".[$extras]"; then
         "If the build of the Fortran kernels failed, meson's log says why:" \
         "  build/*/meson-logs/meson-log.txt" \
         "Common causes: meson cannot find FFTW (pkg-config --modversion fftw3" \
-        "must print a version; set PKG_CONFIG_PATH), or the Fortran compiler" \
-        "is not the one meson picked (set FC=/path/to/gfortran)."
+        "must print a version; set PKG_CONFIG_PATH), the Fortran compiler is" \
+        "not the one meson picked (set FC=/path/to/gfortran), or Python.h is" \
+        "missing (install the headers of the Python that made $venv)."
 fi
 python -c "import pyfric; print('bootstrap: pyfric', pyfric.__version__, 'ready')"
