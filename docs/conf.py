@@ -126,6 +126,37 @@ def _split_grouped_attributes(app, what, name, obj, options, lines) -> None:
     lines[:] = out
 
 
+# Every "docs/model.md section N" (or "§N", "sections N and M", "§N-M")
+# anywhere in the project must name a section that the model page has.
+_CITATION = re.compile(
+    r"docs/model\.md,?\s+(?:sections?\s+|§\s?)(\d+)(?:\s*(?:–|-|and)\s*(\d+))?")
+_CITING = ["README.md", "pyfric", "fortran", "tests", "reproduce", "benchmarks", "docs"]
+
+
+def _check_model_citations(app) -> None:
+    from sphinx.util import logging
+
+    logger = logging.getLogger("pyfric.model_citations")
+    model = (DOCS / "model.md").read_text()
+    sections = {int(n) for n in re.findall(r"^\(model-(\d+)\)=$", model, re.M)}
+    files = []
+    for entry in _CITING:
+        path = ROOT / entry
+        files += [path] if path.is_file() else [
+            p for p in path.rglob("*")
+            if p.is_file() and p.suffix in {".py", ".f90", ".md", ".ipynb", ".toml", ".c"}
+            and "_build" not in p.parts and "generated" not in p.parts]
+    for path in files:
+        text = path.read_text(errors="replace")
+        for match in _CITATION.finditer(text):
+            cited = {int(n) for n in match.groups() if n}
+            if not cited <= sections:
+                line = text.count("\n", 0, match.start()) + 1
+                logger.warning(
+                    f"{path.relative_to(ROOT)}:{line}: cites {match.group(0)!r}, but "
+                    f"docs/model.md has sections {sorted(sections)} only")
+
+
 def _copy_notebooks(app) -> None:
     """reproduce/*.ipynb -> reproduction/notebooks/ (mtimes kept, stale removed)."""
     target = DOCS / "reproduction" / "notebooks"
@@ -146,6 +177,7 @@ def _write_api_pages(app) -> None:
 
 
 def setup(app):
+    app.connect("builder-inited", _check_model_citations)
     app.connect("builder-inited", _copy_notebooks)
     app.connect("builder-inited", _write_api_pages)
     # Before napoleon (priority 500) turns the sections into reST.
