@@ -157,18 +157,23 @@ def _check_model_citations(app) -> None:
                     f"docs/model.md has sections {sorted(sections)} only")
 
 
+# What a notebook may refer to beside it (an image in a markdown cell).
+_NOTEBOOK_FILES = ("*.ipynb", "*.png", "*.svg", "*.jpg", "*.jpeg", "*.gif")
+
+
 def _copy_notebooks(app) -> None:
-    """reproduce/*.ipynb -> reproduction/notebooks/ (mtimes kept, stale removed)."""
+    """reproduce/*.ipynb (and images) -> reproduction/notebooks/ (mtimes kept, stale removed)."""
     target = DOCS / "reproduction" / "notebooks"
     target.mkdir(parents=True, exist_ok=True)
     wanted = set()
-    for source in sorted((ROOT / "reproduce").glob("*.ipynb")):
+    sources = {p for pattern in _NOTEBOOK_FILES for p in (ROOT / "reproduce").glob(pattern)}
+    for source in sorted(sources):
         copy = target / source.name
         wanted.add(copy.name)
         if not copy.exists() or copy.read_bytes() != source.read_bytes():
             shutil.copy2(source, copy)
-    for stale in target.glob("*.ipynb"):
-        if stale.name not in wanted:
+    for stale in target.iterdir():
+        if stale.is_file() and stale.name not in wanted:
             stale.unlink()
 
 
