@@ -7,22 +7,45 @@
 !> validation happens in Python before these are called; the kernels still
 !> check sizes and report through `status` rather than stopping.
 
-subroutine surface_synthesize(n, m, nr, hurst, rms_height, phases, z, status)
-    use pyfric_surface, only: synthesize
+!> Profiles from amplitudes amp(m) and phases(m, nr), m = n/2
+!> (docs/model.md sections 2 and 7).  rescale: 1 -- every realization
+!> rescaled to RMS exactly rms_height; 0 -- the amplitudes are physical
+!> (rms_height ignored).  status: 0 ok, 1 bad sizes or flag.
+subroutine surface_synthesize(n, m, nr, amp, rescale, rms_height, phases, z, status)
+    use pyfric_surface, only: synthesize_amplitudes
     implicit none
-    integer, intent(in) :: n, m, nr
-    double precision, intent(in) :: hurst, rms_height
+    integer, intent(in) :: n, m, nr, rescale
+    double precision, intent(in) :: amp(m), rms_height
     double precision, intent(in) :: phases(m, nr)
     double precision, intent(out) :: z(n, nr)
     integer, intent(out) :: status
 
-    if (m /= n / 2) then
+    if (m /= n / 2 .or. (rescale /= 0 .and. rescale /= 1)) then
         z = 0.0d0
         status = 1
         return
     end if
-    call synthesize(n, nr, hurst, rms_height, phases, z, status)
+    call synthesize_amplitudes(n, nr, amp, rescale == 1, rms_height, phases, z, status)
 end subroutine surface_synthesize
+
+!> The paper's amplitudes k**(-H-1/2), k = 1 .. m (eqs 2, 7), computed in
+!> Fortran so that self_affine keeps its bits.  status: 0 ok, 1 bad size.
+subroutine surface_power_law_amplitudes(m, hurst, amp, status)
+    use pyfric_surface, only: power_law_amplitudes
+    implicit none
+    integer, intent(in) :: m
+    double precision, intent(in) :: hurst
+    double precision, intent(out) :: amp(m)
+    integer, intent(out) :: status
+
+    if (m < 1) then
+        amp = 0.0d0
+        status = 1
+        return
+    end if
+    call power_law_amplitudes(m, hurst, amp)
+    status = 0
+end subroutine surface_power_law_amplitudes
 
 !> Steady states of the Kelvin chain on one profile for a grid of
 !> indentations d(nd) x velocities v(nv) (docs/model.md sections 3 and 4).

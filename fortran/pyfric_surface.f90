@@ -1,14 +1,16 @@
-!> Self-affine random profiles by inverse real FFT (docs/model.md section 2).
+!> Random-phase profiles by inverse real FFT (docs/model.md sections 2 and 7).
 !>
-!> Amplitudes |B_k| = q_k**(-H-1/2) for k = 1 .. n/2 (eq 2, 7; the strength
-!> c0 drops out because every realization is rescaled to RMS exactly h),
-!> random phases supplied by the caller (so the random stream lives in
-!> numpy and a realization is independent of batch size), Hermitian
-!> symmetry implied by FFTW's complex-to-real transform.
+!> The amplitudes |B_k|, k = 1 .. n/2, come either from the paper's power
+!> law (`power_law_amplitudes`: q_k**(-H-1/2), eqs 2 and 7; the strength
+!> c0 drops out because those profiles are rescaled to RMS exactly h) or
+!> from the caller, for any spectrum (sqrt(C1D(q_k) dq), kept physical or
+!> rescaled).  The random phases are supplied by the caller (so the random
+!> stream lives in numpy and a realization is independent of batch size);
+!> Hermitian symmetry is implied by FFTW's complex-to-real transform.
 !>
 !> Thread safety: FFTW's planner is not thread-safe.  The plan and its
 !> buffers are module state created on first use for a size and reused;
-!> the f2py wrapper of `synthesize` holds the GIL (no `threadsafe`
+!> the f2py wrapper of `synthesize_amplitudes` holds the GIL (no `threadsafe`
 !> directive), so calls -- and therefore planning -- are serialised within
 !> one process.  Separate processes each own their plan.
 module pyfric_surface
@@ -16,7 +18,7 @@ module pyfric_surface
     use pyfric_kinds, only: dp
     implicit none
     private
-    public :: synthesize, SURF_OK, SURF_BAD_SIZE, SURF_NO_PLAN
+    public :: power_law_amplitudes, synthesize_amplitudes, SURF_OK, SURF_BAD_SIZE, SURF_NO_PLAN
 
     include 'fftw3.f03'
 
@@ -79,19 +81,43 @@ contains
         plan_n = 0
     end subroutine release_plan
 
-    !> nr realizations of an n-site profile with RMS exactly rms_height.
+    !> The paper's amplitudes |B_k| = k**(-H-1/2), k = 1 .. m (eqs 2, 7).
+    !>
+    !> q_k is proportional to k; the common factor (2 pi / L) and the
+    !> strength c0 cancel in the rescaling to RMS h that self_affine asks
+    !> for.  Kept exactly as it was when it lived inside the synthesis, so
+    !> that self_affine gives the same bits.
+    subroutine power_law_amplitudes(m, hurst, amp)
+        integer, intent(in) :: m
+        real(dp), intent(in) :: hurst
+        real(dp), intent(out) :: amp(m)
+        integer :: k
+
+        do k = 1, m
+            amp(k) = real(k, dp)**(-(hurst + 0.5_dp))
+        end do
+    end subroutine power_law_amplitudes
+
+    !> nr realizations of an n-site profile with amplitudes amp(k).
     !>
     !> phases(k, r), k = 1 .. n/2, uniform in [0, 2 pi): theta_k of
-    !> realization r.  For even n the Nyquist coefficient must be real; it
-    !> takes the amplitude with the sign of cos(theta_{n/2}) (a random sign).
-    !> z(:, r) has mean 0 and RMS rms_height; status SURF_OK on success.
-    subroutine synthesize(n, nr, hurst, rms_height, phases, z, status)
+    !> realization r.  B_k = amp(k) exp(i theta_k); for even n the Nyquist
+    !> coefficient must be real: it takes amp(n/2) with the sign of
+    !> cos(theta_{n/2}) (a random sign).  z(:, r) has mean 0.  With
+    !> rescale each realization is then scaled to RMS exactly rms_height
+    !> (left at 0 if it is identically 0); without, the amplitudes are
+    !> physical: z_j = sum over both signs of k of B_k exp(2 pi i j k / n),
+    !> so mean(z**2) = 2 sum amp**2 (the Nyquist term once).
+    !> status SURF_OK on success.
+    subroutine synthesize_amplitudes(n, nr, amp, rescale, rms_height, phases, z, status)
         integer, intent(in) :: n, nr
-        real(dp), intent(in) :: hurst, rms_height
+        real(dp), intent(in) :: amp(n / 2)
+        logical, intent(in) :: rescale
+        real(dp), intent(in) :: rms_height
         real(dp), intent(in) :: phases(n / 2, nr)
         real(dp), intent(out) :: z(n, nr)
         integer, intent(out) :: status
-        real(dp) :: amp(n / 2), re(n / 2), im(n / 2), zmean, zrms
+        real(dp) :: re(n / 2), im(n / 2), zmean, zrms
         integer :: k, r, m
 
         z = 0.0_dp
@@ -103,12 +129,6 @@ contains
         if (status /= SURF_OK) return
 
         m = n / 2
-        ! q_k is proportional to k; the common factor (2 pi / L) cancels in
-        ! the rescaling to RMS h, so k**(-H-1/2) is the amplitude.
-        do k = 1, m
-            amp(k) = real(k, dp)**(-(hurst + 0.5_dp))
-        end do
-
         do r = 1, nr
             ! Separate cos and sin loops: each vectorises to glibc's SIMD
             ! libmvec (with -fno-math-errno), which a fused sincos does not;
@@ -130,11 +150,13 @@ contains
             ! rounding residue makes it zero to the last bit of the sum.
             zmean = sum(prof) / real(n, dp)
             z(:, r) = prof - zmean
-            zrms = sqrt(sum(z(:, r)**2) / real(n, dp))
-            if (zrms > 0.0_dp) then
-                z(:, r) = z(:, r) * (rms_height / zrms)
+            if (rescale) then
+                zrms = sqrt(sum(z(:, r)**2) / real(n, dp))
+                if (zrms > 0.0_dp) then
+                    z(:, r) = z(:, r) * (rms_height / zrms)
+                end if
             end if
         end do
-    end subroutine synthesize
+    end subroutine synthesize_amplitudes
 
 end module pyfric_surface

@@ -28,6 +28,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _validate as _v
+from ._kernels import surface_power_law_amplitudes as _surface_power_law_amplitudes
 from ._kernels import surface_synthesize as _surface_synthesize
 
 __all__ = [
@@ -123,6 +124,34 @@ def _check_surface_args(n, length, rms_height, hurst):
     return n, length, rms_height, hurst
 
 
+def _synthesize(n, amplitudes, theta, rms_height=None) -> np.ndarray:
+    """Profiles (R, n) from amplitudes (n // 2,) and phases (R, n // 2).
+
+    The one route to the Fortran/FFTW kernel: rescaled to RMS exactly
+    ``rms_height`` when it is given, physical amplitudes otherwise.
+    """
+    nr = theta.shape[0]
+    # Fortran wants (n//2, R) column-major: the transpose of a C (R, n//2)
+    # array is exactly that, without a copy.  Keywords always: f2py
+    # reorders arguments whose size it can infer.
+    z, status = _surface_synthesize(
+        n=n, m=n // 2, nr=nr, amp=amplitudes, rescale=int(rms_height is not None),
+        rms_height=0.0 if rms_height is None else rms_height, phases=theta.T,
+    )
+    if status != 0:
+        raise _v.status_error("surface_synthesize", status)
+    return z.T
+
+
+def _power_law_amplitudes(n, hurst) -> np.ndarray:
+    # In Fortran, not NumPy: NumPy's SIMD power need not round like the
+    # kernel's, and self_affine must keep the bits it has always given.
+    amp, status = _surface_power_law_amplitudes(m=n // 2, hurst=hurst)
+    if status != 0:
+        raise _v.status_error("surface_power_law_amplitudes", status)
+    return amp
+
+
 def synthesize_from_phases(n, rms_height, hurst, theta) -> np.ndarray:
     """Profiles from given phases (the Fortran/FFTW kernel), shape (R, n).
 
@@ -132,21 +161,17 @@ def synthesize_from_phases(n, rms_height, hurst, theta) -> np.ndarray:
     n = _v.integer("n", n, minimum=4)
     rms_height = _v.real("rms_height", rms_height, low=0.0)
     hurst = _v.real("hurst", hurst, low=0.0, high=1.0)
+    theta = _check_theta(n, theta)
+    return _synthesize(n, _power_law_amplitudes(n, hurst), theta, rms_height)
+
+
+def _check_theta(n, theta):
     theta = _v.real_array("theta", theta, ndim=2)
     if theta.shape[1] != n // 2:
         raise ValueError(
             f"theta must have shape (realizations, n // 2 = {n // 2}), got {theta.shape}"
         )
-    nr = theta.shape[0]
-    # Fortran wants (n//2, R) column-major: the transpose of a C (R, n//2)
-    # array is exactly that, without a copy.  Keywords always: f2py
-    # reorders arguments whose size it can infer.
-    z, status = _surface_synthesize(
-        n=n, m=n // 2, nr=nr, hurst=hurst, rms_height=rms_height, phases=theta.T
-    )
-    if status != 0:
-        raise _v.status_error("surface_synthesize", status)
-    return z.T
+    return theta
 
 
 def self_affine(
