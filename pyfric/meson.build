@@ -58,6 +58,7 @@ py.install_sources(
     '_validate.py',
     '_files.py',
     'surface.py',
+    'spectra.py',
     'material.py',
     'contact.py',
     'cone.py',

@@ -1,11 +1,15 @@
-"""Self-affine random rough profiles (paper section 2.1-2.2, docs/model.md section 2).
+"""Random rough profiles: self-affine (eqs 2-9) and from any spectrum (docs/model.md sections 2, 7).
 
 A profile of ``n`` sites over a periodic length ``L`` (spacing
 ``dx = L/n``) is synthesised in Fortran by an inverse real FFT (FFTW) of
-amplitudes ``|B_k| ~ sqrt(C1d(q_k)) = q_k**(-H-1/2)`` for
-``q_k = 2*pi*k/L``, ``k = 1 .. n//2`` (so ``q_i = 2*pi/L``,
-``q_f = pi/dx``, eq 8) with uniformly random phases, then rescaled to RMS
-exactly ``h`` (mean exactly 0).
+amplitudes ``|B_k|`` on ``q_k = 2*pi*k/L``, ``k = 1 .. n//2`` (so
+``q_i = 2*pi/L``, ``q_f = pi/dx``, eq 8) with uniformly random phases:
+
+* :func:`self_affine`: the paper's ``|B_k| ~ sqrt(C1d(q_k)) = q_k**(-H-1/2)``,
+  rescaled to RMS exactly ``h`` (mean exactly 0);
+* :func:`from_spectrum`: ``|B_k| = sqrt(C1D(q_k) dq)`` for any spectrum (a
+  function or a table), physical or rescaled; with the phases of
+  :func:`self_affine` for the same seed.
 
 Two different "RMS slopes" appear in the paper and both are offered here,
 named apart:
@@ -21,6 +25,11 @@ named apart:
 Random phases come from one child of a ``numpy.random.SeedSequence`` per
 realization: realization ``r`` is the same whether it is asked for alone,
 in a batch of 200, or in any chunk of a sweep.
+
+Also available from here (defined in :mod:`pyfric.spectra`): spectra of
+measured profiles (:func:`power_spectrum`), the MDR rule
+(:func:`mdr_spectrum`), the analytic eq 2 with a roll-off
+(:func:`self_affine_spectrum`) and fits (:func:`fit_self_affine`).
 """
 
 from __future__ import annotations
@@ -28,21 +37,37 @@ from __future__ import annotations
 import numpy as np
 
 from . import _validate as _v
+from .spectra import (
+    SelfAffineFit,
+    fit_self_affine,
+    line_scan_factor,
+    mdr_spectrum,
+    power_spectrum,
+    self_affine_spectrum,
+)
+from .spectra import _spectrum_values
 from ._kernels import surface_power_law_amplitudes as _surface_power_law_amplitudes
 from ._kernels import surface_synthesize as _surface_synthesize
 
 __all__ = [
     "self_affine",
+    "from_spectrum",
     "phases",
     "rms_slope",
     "rms_slope_exact",
-    "power_spectrum",
     "rms_height_continuum",
     "rms_slope_continuum",
     "rms_slope_from_height",
     "rms_slope_scale_separated",
     "rms_slope_eq55",
     "cutoffs",
+    # re-exported from pyfric.spectra
+    "power_spectrum",
+    "mdr_spectrum",
+    "self_affine_spectrum",
+    "line_scan_factor",
+    "fit_self_affine",
+    "SelfAffineFit",
 ]
 
 
@@ -217,6 +242,75 @@ def self_affine(
     return synthesize_from_phases(n, rms_height, hurst, theta)
 
 
+def from_spectrum(
+    spectrum,
+    n,
+    length,
+    *,
+    realizations=1,
+    seed=None,
+    rms_height=None,
+    first_realization=0,
+) -> np.ndarray:
+    """Random periodic profiles with a given spectrum (docs/model.md section 7).
+
+    The random-phase construction of :func:`self_affine` with amplitudes
+    ``|B_k| = sqrt(C1D(q_k) dq)`` on ``q_k = 2 pi k / L``, ``k = 1 .. n//2``,
+    ``dq = 2 pi / L`` (eq 7), and the very phases of :func:`self_affine`
+    for the same seed: a pure power law rescaled to ``rms_height = h`` is
+    ``self_affine(n, length, h, H)`` realization by realization (to
+    rounding).  Every realization has exactly the spectrum asked for:
+    :func:`power_spectrum` of it gives ``C1D(q_k)`` back.
+
+    Parameters
+    ----------
+    spectrum : callable or (q, C1D)
+        Either a function ``q -> C1D(q)`` (q in 1/m, C1D in m^3, in the
+        convention of eq 1, evaluated at the q_k > 0: e.g. a bound
+        :func:`self_affine_spectrum` or a :class:`SelfAffineFit`), or a
+        table ``(q, C1D)`` (q > 0 strictly increasing), interpolated as a
+        power law between its points (linearly in log-log) and 0 outside
+        its range.
+    n : int
+        Number of sites N (>= 4); the spacing is ``dx = length / n``.
+    length : float
+        Profile length L in m (> 0).
+    realizations : int
+        Number of independent realizations R (>= 1).
+    seed : None, int, numpy.random.SeedSequence or numpy.random.Generator
+        As for :func:`self_affine`.
+    rms_height : float, optional
+        None (default): physical amplitudes, so every realization has
+        ``<h^2> = sum over k = +-1 .. +-(n//2) of C1D(q_k) dq`` (both signs
+        of q, the Nyquist q of an even n once): the RMS of the spectrum over
+        the band that N and L resolve.  A value h >= 0 rescales every
+        realization to RMS exactly h instead.
+    first_realization : int
+        Index of the first realization returned (for chunked sweeps).
+
+    Returns
+    -------
+    ndarray, shape (realizations, n)
+        Heights z0 in m, mean 0.  Site i sits at x = i*dx.
+    """
+    n = _v.integer("n", n, minimum=4)
+    length = _v.real("length", length, low=0.0, low_open=True)
+    if rms_height is not None:
+        rms_height = _v.real("rms_height", rms_height, low=0.0)
+    realizations = _v.integer("realizations", realizations, minimum=1)
+    first_realization = _v.integer("first_realization", first_realization, minimum=0)
+    dq = 2.0 * np.pi / length
+    q = dq * np.arange(1, n // 2 + 1)
+    c1d = _spectrum_values(spectrum, q)
+    if rms_height is not None and rms_height > 0 and not np.any(c1d > 0):
+        raise ValueError(
+            f"spectrum is 0 at every q_k in [{q[0]:g}, {q[-1]:g}] 1/m (n = {n}, "
+            f"length = {length:g} m): there is nothing to rescale to rms_height"
+        )
+    theta = phases(n, realizations, seed, first_realization=first_realization)
+    return _synthesize(n, np.sqrt(c1d * dq), theta, rms_height)
+
+
 # --------------------------------------------------------------------------
 # Slopes
 # --------------------------------------------------------------------------
@@ -280,23 +374,6 @@ def cutoffs(n, length):
     n = _v.integer("n", n, minimum=4)
     length = _v.real("length", length, low=0.0, low_open=True)
     return 2.0 * np.pi / length, np.pi * n / length
-
-
-def power_spectrum(q, hurst, q_i, q_f, c0=1.0) -> np.ndarray:
-    """C1d(q) of eq 2, in m^3 (times c0): ``c0 q_f**-3 (q/q_f)**(-2H-1)``.
-
-    Zero outside ``q_i <= |q| <= q_f``.  ``c0`` is the dimensionless
-    strength (it drops out of synthesized profiles, which are rescaled).
-    """
-    hurst = _v.real("hurst", hurst, low=0.0, high=1.0)
-    q_i = _v.real("q_i", q_i, low=0.0, low_open=True)
-    q_f = _v.real("q_f", q_f, low=q_i, low_open=True)
-    c0 = _v.real("c0", c0, low=0.0)
-    q = np.abs(np.asarray(q, dtype=np.float64))
-    inside = (q >= q_i) & (q <= q_f)
-    with np.errstate(divide="ignore"):
-        c = c0 * q_f**-3 * (np.where(inside, q, q_f) / q_f) ** (-2.0 * hurst - 1.0)
-    return np.where(inside, c, 0.0)
 
 
 def _ratio_integral(exponent, x):
@@ -384,3 +461,4 @@ def rms_slope_eq55(n, length, rms_height, hurst) -> float:
     n, length, rms_height, hurst = _check_surface_args(n, length, rms_height, hurst)
     q_i, q_f = cutoffs(n, length)
     return rms_slope_scale_separated(rms_height, hurst, q_i, q_f)
+

@@ -96,7 +96,7 @@ def test_continuum_formulas_consistent():
         assert surface.rms_slope_from_height(h, hurst, q_i, q_f) == pytest.approx(g, rel=1e-12)
         # eq 3 against direct quadrature of eq 2 (both signs of q)
         from scipy.integrate import quad
-        c = lambda q: surface.power_spectrum(q, hurst, q_i, q_f)
+        c = lambda q: surface.self_affine_spectrum(q, hurst, q_i, q_f)
         qs = np.geomspace(q_i, q_f, 200)
         h2 = 2 * sum(quad(c, a, b)[0] for a, b in zip(qs[:-1], qs[1:]))
         g2 = 2 * sum(quad(lambda q: q * q * c(q), a, b)[0] for a, b in zip(qs[:-1], qs[1:]))
