@@ -59,6 +59,7 @@ py.install_sources(
     '_files.py',
     'surface.py',
     'spectra.py',
+    'measured.py',
     'material.py',
     'contact.py',
     'cone.py',

@@ -26,10 +26,12 @@ Random phases come from one child of a ``numpy.random.SeedSequence`` per
 realization: realization ``r`` is the same whether it is asked for alone,
 in a batch of 200, or in any chunk of a sweep.
 
-Also available from here (defined in :mod:`pyfric.spectra`): spectra of
-measured profiles (:func:`power_spectrum`), the MDR rule
-(:func:`mdr_spectrum`), the analytic eq 2 with a roll-off
-(:func:`self_affine_spectrum`) and fits (:func:`fit_self_affine`).
+Also available from here (defined in :mod:`pyfric.spectra` and
+:mod:`pyfric.measured`): spectra of measured profiles
+(:func:`power_spectrum`), the MDR rule (:func:`mdr_spectrum`), the
+analytic eq 2 with a roll-off (:func:`self_affine_spectrum`), fits
+(:func:`fit_self_affine`), and the 1-D substitute of a measured topography
+(:func:`substitute`).
 """
 
 from __future__ import annotations
@@ -45,6 +47,7 @@ from .spectra import (
     power_spectrum,
     self_affine_spectrum,
 )
+from .spectra import __all__ as _spectra_names
 from .spectra import _spectrum_values
 from ._kernels import surface_power_law_amplitudes as _surface_power_law_amplitudes
 from ._kernels import surface_synthesize as _surface_synthesize
@@ -61,13 +64,7 @@ __all__ = [
     "rms_slope_scale_separated",
     "rms_slope_eq55",
     "cutoffs",
-    # re-exported from pyfric.spectra
-    "power_spectrum",
-    "mdr_spectrum",
-    "self_affine_spectrum",
-    "line_scan_factor",
-    "fit_self_affine",
-    "SelfAffineFit",
+    *_spectra_names,  # re-exported; pyfric.measured's are added at the end
 ]
 
 
@@ -462,3 +459,10 @@ def rms_slope_eq55(n, length, rms_height, hurst) -> float:
     q_i, q_f = cutoffs(n, length)
     return rms_slope_scale_separated(rms_height, hurst, q_i, q_f)
 
+
+# substitute() synthesises through from_spectrum, so pyfric.measured
+# imports this module: it is imported last, once everything above exists.
+from .measured import Substitute, SurfaceSource, substitute  # noqa: E402
+from .measured import __all__ as _measured_names  # noqa: E402
+
+__all__ += _measured_names
