@@ -232,7 +232,11 @@ def self_affine_spectrum(q, hurst, q_i, q_f, c0=1.0, q_r=None):
     c0 : float
         Dimensionless strength (>= 0).  Profiles rescaled to an RMS height
         do not depend on it; physical ones (``from_spectrum`` without
-        ``rms_height``) do: ``<h^2>`` is eq 3 for ``q_r = q_i``.
+        ``rms_height``) do.  Eq 3 (:func:`pyfric.surface.rms_height_continuum`)
+        is the continuum <h^2> for ``q_r = q_i``; a synthesized profile has
+        the discrete sum over its q_k, which is larger for a steep spectrum
+        whose lowest mode sits at q_i (1.37x at H = 0.3, 1.94x at H = 0.7,
+        N = 5000).
     q_r : float, optional
         Roll-off wave number in ``[q_i, q_f]`` (default ``q_i``: none).
 
