@@ -89,10 +89,9 @@ class SurfaceSource:
     method : str
         How the profiles were made, in words.
     measured_rms_height : float
-        RMS height of the detrended measurement in m (SurfaceTopography,
-        no window).
+        RMS height of the detrended measurement in m (no window).
     measured_rms_slope : float
-        Its RMS slope (SurfaceTopography's finite differences): the full
+        Its RMS slope by forward differences (not wrapping round): the full
         gradient ``sqrt(<|grad h|^2>)`` of a map, the slope of a line scan.
     """
 
@@ -341,6 +340,21 @@ def _trace_profiles(topo, n, length, realizations, label):
     return lines - lines.mean(axis=1, keepdims=True)
 
 
+def _measured_rms(topo):
+    """RMS height and RMS slope of the detrended measurement (no window).
+
+    The slope by forward differences that do not wrap round (a measurement
+    has edges): the full gradient sqrt(<h_x^2> + <h_y^2>) of a map, the
+    slope of a line scan.  (SurfaceTopography's rms_gradient interpolates
+    and takes 20 times longer for the same number.)
+    """
+    h = np.asarray(topo.heights(), dtype=np.float64)
+    h = h - h.mean()
+    spacing = [s / k for s, k in zip(topo.physical_sizes, topo.nb_grid_pts)]
+    g2 = sum(np.mean((np.diff(h, axis=a) / spacing[a]) ** 2) for a in range(h.ndim))
+    return float(np.sqrt(np.mean(h * h))), float(np.sqrt(g2))
+
+
 def _mdr(topo, window, n, length, realizations, seed, label):
     """MDR substitute profiles and the spectrum on their grid."""
     fit = None
@@ -493,12 +507,7 @@ def substitute(
         steps = np.diff(profiles, axis=1, append=profiles[:, :1]) if periodic else np.diff(profiles, axis=1)
         slope = float(np.sqrt(np.mean(steps**2)) / (length / n))
 
-    if dim == 2:
-        measured_slope = float(topo.rms_gradient())
-        measured_height = float(topo.Sq())
-    else:
-        measured_slope = float(topo.Rdq())
-        measured_height = float(topo.Rq())
+    measured_height, measured_slope = _measured_rms(topo)
     source = SurfaceSource(
         file=path, format=fmt, dim=int(dim), nb_grid_pts=tuple(int(x) for x in topo.nb_grid_pts),
         physical_sizes=tuple(float(x) for x in topo.physical_sizes),

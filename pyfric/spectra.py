@@ -256,8 +256,10 @@ def self_affine_spectrum(q, hurst, q_i, q_f, c0=1.0, q_r=None):
 # Any spectrum: a callable or a table
 # --------------------------------------------------------------------------
 
-def _check_table(spectrum, name):
+def _check_table(spectrum, name, q_name=None, c_name=None):
     """(q, C1D) table: q strictly increasing, > 0; C1D >= 0; both finite."""
+    q_name = q_name or f"{name} q"
+    c_name = c_name or f"{name} C1D"
     try:
         q_table, c_table = spectrum
     except (TypeError, ValueError):
@@ -265,14 +267,14 @@ def _check_table(spectrum, name):
             f"{name} must be a callable q -> C1D(q) or a pair (q, C1D) of arrays, "
             f"got {type(spectrum).__name__}"
         ) from None
-    q_table = _v.real_array(f"{name} q", q_table, ndim=1, low=0.0, low_open=True, min_size=2)
-    c_table = _v.real_array(f"{name} C1D", c_table, ndim=1, low=0.0, min_size=2)
+    q_table = _v.real_array(q_name, q_table, ndim=1, low=0.0, low_open=True, min_size=2)
+    c_table = _v.real_array(c_name, c_table, ndim=1, low=0.0, min_size=2)
     if c_table.shape != q_table.shape:
         raise ValueError(
-            f"{name}: q and C1D must have the same length, got {q_table.size} and {c_table.size}"
+            f"{q_name} and {c_name} must have the same length, got {q_table.size} and {c_table.size}"
         )
     if np.any(np.diff(q_table) <= 0):
-        raise ValueError(f"{name} q must be strictly increasing")
+        raise ValueError(f"{q_name} must be strictly increasing")
     return q_table, c_table
 
 
@@ -433,7 +435,7 @@ def fit_self_affine(q, c, *, q_min=None, q_max=None, rolloff="flat") -> SelfAffi
     -------
     SelfAffineFit
     """
-    q, c = _check_table((q, c), "fit_self_affine")
+    q, c = _check_table((q, c), "fit_self_affine", "q", "c")
     if rolloff not in _ROLLOFFS:
         raise ValueError(f"rolloff must be 'flat', 'mdr' or None, got {rolloff!r}")
     lo = q[0] if q_min is None else _v.real("q_min", q_min, low=0.0, low_open=True)

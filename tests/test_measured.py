@@ -205,11 +205,16 @@ def test_real_files_give_finite_friction(path, dim, points, kind):
     assert np.all(ss.normal_force > 0)
 
 
-def test_sur_file_undefined_points_are_filled():
+def test_sur_file_provenance():
     res = surface.substitute(SUR, seed=1)
     raw = st.open_topography(SUR).topography()
     assert res.source.undefined_points == np.ma.count_masked(raw.heights()) > 0
-    assert res.source.measured_rms_height > 0
+    # the measured RMS height and gradient, against SurfaceTopography's
+    t = raw.to_unit("m").interpolate_undefined_data().detrend("height")
+    assert res.source.measured_rms_height == pytest.approx(t.Sq(), rel=1e-12)
+    assert res.source.measured_rms_slope == pytest.approx(t.rms_gradient(), rel=0.01)
+    assert res.source.detrend == "height" and res.source.physical_sizes == pytest.approx(
+        [s * 1e-3 for s in raw.physical_sizes], rel=1e-12)  # mm in the file
 
 
 def test_profile_kind_is_the_detrended_trace():

@@ -313,6 +313,8 @@ def test_from_spectrum_bad_input_names_argument(change, name, monkeypatch):
         (lambda: surface.fit_self_affine([1.0, 2.0, 3.0], [1.0, 0.5, 0.1]), "at least 4"),
         (lambda: surface.fit_self_affine(np.arange(1.0, 9.0), np.ones(8), q_min=-1.0), "q_min"),
         (lambda: surface.fit_self_affine(np.arange(1.0, 9.0), np.ones(8), q_min=5.0, q_max=4.0), "q_max"),
+        (lambda: surface.fit_self_affine(np.arange(1.0, 9.0), -np.ones(8)), "^c must"),
+        (lambda: surface.fit_self_affine(-np.arange(1.0, 9.0), np.ones(8)), "^q must"),
     ],
 )
 def test_spectra_bad_input_names_argument(call, name):
