@@ -7,6 +7,25 @@
 !> validation happens in Python before these are called; the kernels still
 !> check sizes and report through `status` rather than stopping.
 
+!> The paper's amplitudes k**(-H-1/2), k = 1 .. m (eqs 2, 7), computed in
+!> Fortran so that self_affine keeps its bits.  status: 0 ok, 1 bad size.
+subroutine surface_power_law_amplitudes(m, hurst, amp, status)
+    use pyfric_surface, only: power_law_amplitudes
+    implicit none
+    integer, intent(in) :: m
+    double precision, intent(in) :: hurst
+    double precision, intent(out) :: amp(m)
+    integer, intent(out) :: status
+
+    if (m < 1) then
+        amp = 0.0d0
+        status = 1
+        return
+    end if
+    call power_law_amplitudes(m, hurst, amp)
+    status = 0
+end subroutine surface_power_law_amplitudes
+
 !> Profiles from amplitudes amp(m) and phases(m, nr), m = n/2
 !> (docs/model.md sections 2 and 7).  rescale: 1 -- every realization
 !> rescaled to RMS exactly rms_height; 0 -- the amplitudes are physical
@@ -27,25 +46,6 @@ subroutine surface_synthesize(n, m, nr, amp, rescale, rms_height, phases, z, sta
     end if
     call synthesize_amplitudes(n, nr, amp, rescale == 1, rms_height, phases, z, status)
 end subroutine surface_synthesize
-
-!> The paper's amplitudes k**(-H-1/2), k = 1 .. m (eqs 2, 7), computed in
-!> Fortran so that self_affine keeps its bits.  status: 0 ok, 1 bad size.
-subroutine surface_power_law_amplitudes(m, hurst, amp, status)
-    use pyfric_surface, only: power_law_amplitudes
-    implicit none
-    integer, intent(in) :: m
-    double precision, intent(in) :: hurst
-    double precision, intent(out) :: amp(m)
-    integer, intent(out) :: status
-
-    if (m < 1) then
-        amp = 0.0d0
-        status = 1
-        return
-    end if
-    call power_law_amplitudes(m, hurst, amp)
-    status = 0
-end subroutine surface_power_law_amplitudes
 
 !> Steady states of the Kelvin chain on one profile for a grid of
 !> indentations d(nd) x velocities v(nv) (docs/model.md sections 3 and 4).
