@@ -58,6 +58,8 @@ py.install_sources(
     '_validate.py',
     '_files.py',
     'surface.py',
+    'spectra.py',
+    'measured.py',
     'material.py',
     'contact.py',
     'load.py',
