@@ -29,23 +29,69 @@ end subroutine surface_power_law_amplitudes
 !> Profiles from amplitudes amp(m) and phases(m, nr), m = n/2
 !> (docs/model.md sections 2 and 7).  rescale: 1 -- every realization
 !> rescaled to RMS exactly rms_height; 0 -- the amplitudes are physical
-!> (rms_height ignored).  status: 0 ok, 1 bad sizes or flag.
+!> (rms_height ignored).  z is filled in place (the caller passes an
+!> empty Fortran-ordered array: no zero fill of a large output).
+!> status: 0 ok, 1 bad sizes or flag, 2 no FFTW plan.
 subroutine surface_synthesize(n, m, nr, amp, rescale, rms_height, phases, z, status)
     use pyfric_surface, only: synthesize_amplitudes
     implicit none
     integer, intent(in) :: n, m, nr, rescale
     double precision, intent(in) :: amp(m), rms_height
     double precision, intent(in) :: phases(m, nr)
-    double precision, intent(out) :: z(n, nr)
+    double precision, intent(inout) :: z(n, nr)
     integer, intent(out) :: status
 
     if (m /= n / 2 .or. (rescale /= 0 .and. rescale /= 1)) then
-        z = 0.0d0
         status = 1
         return
     end if
     call synthesize_amplitudes(n, nr, amp, rescale == 1, rms_height, phases, z, status)
 end subroutine surface_synthesize
+
+!> As surface_synthesize, with the phases drawn in the kernel exactly as
+!> numpy draws them: realization first + j - 1 (j = 1 .. nr) takes
+!> Generator(PCG64(child)).uniform(0, span, m) of that child of the root
+!> SeedSequence.  words(nw): the root's entropy as 32-bit words (run
+!> entropy zero-padded to ps words, then its spawn key), each in
+!> [0, 2**32); ps: its pool size; root_pool(ps): its pool, which the words
+!> must reproduce.  status: 0 ok, 1 bad sizes, flag or first < 0, 2 no
+!> FFTW plan, 3 words that do not give root_pool.
+subroutine surface_synthesize_seeded(n, m, nr, amp, rescale, rms_height, nw, words, &
+                                     ps, root_pool, first, span, z, status)
+    use pyfric_surface, only: synthesize_seeded
+    implicit none
+    integer, intent(in) :: n, m, nr, rescale, nw, ps
+    double precision, intent(in) :: amp(m), rms_height, span
+    integer(kind=8), intent(in) :: words(nw), root_pool(ps), first
+    double precision, intent(inout) :: z(n, nr)
+    integer, intent(out) :: status
+
+    if (m /= n / 2 .or. (rescale /= 0 .and. rescale /= 1) .or. first < 0) then
+        status = 1
+        return
+    end if
+    call synthesize_seeded(n, nr, amp, rescale == 1, rms_height, nw, words, ps, &
+                           root_pool, first, span, z, status)
+end subroutine surface_synthesize_seeded
+
+!> The phases alone, theta(m, nr), drawn as surface_synthesize_seeded draws
+!> them (same arguments).  status: 0 ok, 1 bad sizes or first < 0, 3 words
+!> that do not give root_pool.
+subroutine surface_phases(m, nr, nw, words, ps, root_pool, first, span, theta, status)
+    use pyfric_surface, only: draw_phases
+    implicit none
+    integer, intent(in) :: m, nr, nw, ps
+    integer(kind=8), intent(in) :: words(nw), root_pool(ps), first
+    double precision, intent(in) :: span
+    double precision, intent(inout) :: theta(m, nr)
+    integer, intent(out) :: status
+
+    if (first < 0) then
+        status = 1
+        return
+    end if
+    call draw_phases(m, nr, nw, words, ps, root_pool, first, span, theta, status)
+end subroutine surface_phases
 
 !> Steady states of the Kelvin chain on one profile for nl cases ("lanes",
 !> docs/model.md sections 3, 4 and 6): lane l has indentation d(l) (m, any

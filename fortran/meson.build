@@ -2,6 +2,7 @@
 # Order matters only for module dependencies, which meson resolves.
 kernel_sources = files(
   'pyfric_kinds.f90',
+  'pyfric_random.f90',
   'pyfric_surface.f90',
   'pyfric_chain.f90',
   'pyfric_thermal.f90',

@@ -4,27 +4,33 @@
 !> law (`power_law_amplitudes`: q_k**(-H-1/2), eqs 2 and 7; the strength
 !> c0 drops out because those profiles are rescaled to RMS exactly h) or
 !> from the caller, for any spectrum (sqrt(C1D(q_k) dq), kept physical or
-!> rescaled).  The random phases are supplied by the caller (so the random
-!> stream lives in numpy and a realization is independent of batch size);
-!> Hermitian symmetry is implied by FFTW's complex-to-real transform.
+!> rescaled).  The random phases are either supplied by the caller
+!> (`synthesize_amplitudes`) or drawn here, realization by realization,
+!> with NumPy's own stream (`synthesize_seeded`, pyfric_random), so that
+!> realization r is the same in any batch.  Hermitian symmetry is implied
+!> by FFTW's complex-to-real transform.
 !>
 !> Thread safety: FFTW's planner is not thread-safe.  The plan and its
 !> buffers are module state created on first use for a size and reused;
-!> the f2py wrapper of `synthesize_amplitudes` holds the GIL (no `threadsafe`
-!> directive), so calls -- and therefore planning -- are serialised within
-!> one process.  Separate processes each own their plan.
+!> the f2py wrappers hold the GIL (no `threadsafe` directive), so calls --
+!> and therefore planning -- are serialised within one process.  Separate
+!> processes each own their plan.
 module pyfric_surface
     use, intrinsic :: iso_c_binding
-    use pyfric_kinds, only: dp
+    use pyfric_kinds, only: dp, i8
+    use pyfric_random, only: NLANE, pcg_jump, make_jump, mix_prefix, child_state, &
+                             pcg_seed, pcg_uniform
     implicit none
     private
-    public :: power_law_amplitudes, synthesize_amplitudes, SURF_OK, SURF_BAD_SIZE, SURF_NO_PLAN
+    public :: power_law_amplitudes, synthesize_amplitudes, synthesize_seeded, draw_phases
+    public :: SURF_OK, SURF_BAD_SIZE, SURF_NO_PLAN, SURF_BAD_SEED
 
     include 'fftw3.f03'
 
     integer, parameter :: SURF_OK = 0
     integer, parameter :: SURF_BAD_SIZE = 1
     integer, parameter :: SURF_NO_PLAN = 2
+    integer, parameter :: SURF_BAD_SEED = 3
 
     ! Plans are always made with FFTW_ESTIMATE: FFTW_MEASURE picks the
     ! algorithm by timing it, so two processes (or one process re-planning)
@@ -36,8 +42,24 @@ module pyfric_surface
     type(c_ptr), save :: plan = c_null_ptr
     type(c_ptr), save :: spec_mem = c_null_ptr, prof_mem = c_null_ptr
     integer, save :: plan_n = 0
-    complex(c_double_complex), pointer, save :: spec(:) => null()
-    real(c_double), pointer, save :: prof(:) => null()
+    complex(c_double_complex), pointer, contiguous, save :: spec(:) => null()
+    real(c_double), pointer, contiguous, save :: prof(:) => null()
+
+    !> At most this many transforms, of at most GROUP_DOUBLES values in
+    !> all, are finished (mean, RMS, scaling) together.
+    integer, parameter :: GROUP_MAX = 8
+    integer, parameter :: GROUP_DOUBLES = 2**19
+
+    !> A 32-bit entropy word, as numpy.random.SeedSequence holds it.
+    integer(i8), parameter :: MAX_WORD = 4294967295_i8
+
+    !> Transforms waiting to be finished: raw(1:n, g), g = 1 .. ng, each
+    !> column 64-byte aligned (ld a multiple of 8).
+    type :: group_buffer
+        type(c_ptr) :: mem = c_null_ptr
+        integer :: ng = 0, ld = 0
+        real(c_double), pointer, contiguous :: raw(:, :) => null()
+    end type group_buffer
 
 contains
 
@@ -98,12 +120,103 @@ contains
         end do
     end subroutine power_law_amplitudes
 
-    !> nr realizations of an n-site profile with amplitudes amp(k).
+    !> The inverse transform of one realization into out(1:n), which must
+    !> have the alignment of the plan's buffers (module comment).
     !>
-    !> phases(k, r), k = 1 .. n/2, uniform in [0, 2 pi): theta_k of
-    !> realization r.  B_k = amp(k) exp(i theta_k); for even n the Nyquist
-    !> coefficient must be real: it takes amp(n/2) with the sign of
-    !> cos(theta_{n/2}) (a random sign).  z(:, r) has mean 0.  With
+    !> theta(k), k = 1 .. n/2, uniform in [0, 2 pi): the phases.  B_k =
+    !> amp(k) exp(i theta_k); for even n the Nyquist coefficient must be
+    !> real: it takes amp(n/2) with the sign of cos(theta_{n/2}) (a random
+    !> sign).  B_0 = 0.
+    subroutine transform_one(n, amp, phases, out)
+        integer, intent(in) :: n
+        real(dp), intent(in) :: amp(n / 2), phases(n / 2)
+        real(c_double), intent(out) :: out(n)
+        real(dp) :: re(n / 2), im(n / 2)
+        integer :: k, m
+
+        m = n / 2
+        ! Separate cos and sin loops: each vectorises to glibc's SIMD
+        ! libmvec (with -fno-math-errno), which a fused sincos does not;
+        ! the trigonometry is most of the cost of a realization.  (The
+        ! vector and scalar variants may differ in the last bit, so these
+        ! loops must keep their shape for a realization to keep its bits.)
+        do k = 1, m
+            re(k) = amp(k) * cos(phases(k))
+        end do
+        do k = 1, m
+            im(k) = amp(k) * sin(phases(k))
+        end do
+        spec(1) = (0.0_dp, 0.0_dp)
+        spec(2:m + 1) = cmplx(re, im, c_double)
+        if (mod(n, 2) == 0) then
+            spec(m + 1) = cmplx(sign(amp(m), cos(phases(m))), 0.0_dp, c_double)
+        end if
+        call fftw_execute_dft_c2r(plan, spec, out)
+    end subroutine transform_one
+
+    !> z(:, g) from the transforms raw(1:n, g), g = 1 .. ng: mean removed,
+    !> then (with rescale) scaled to RMS exactly rms_height (left as it is
+    !> if identically 0).
+    !>
+    !> Each sum runs over k = 1 .. n in order, as it always has (a
+    !> realization keeps its bits); the ng sums run side by side, so that
+    !> their additions overlap instead of each waiting for the one before.
+    subroutine finish_group(n, ng, ld, raw, rescale, rms_height, z)
+        integer, intent(in) :: n, ng, ld
+        real(c_double), intent(in) :: raw(ld, ng)
+        logical, intent(in) :: rescale
+        real(dp), intent(in) :: rms_height
+        real(dp), intent(out) :: z(n, ng)
+        real(dp) :: zsum(ng), zmean(ng), zss(ng), scale(ng), dev
+        integer :: k, g, nround
+
+        zsum = 0.0_dp
+        do k = 1, n
+            do g = 1, ng
+                zsum(g) = zsum(g) + raw(k, g)
+            end do
+        end do
+        ! The mean is zero by construction (B_0 = 0); subtracting the
+        ! rounding residue makes it zero to the last bit of the sum.
+        zmean = zsum / real(n, dp)
+        scale = 1.0_dp
+        if (rescale) then
+            ! sum((raw - mean)**2) rounded as gfortran has always compiled
+            ! it (a realization keeps its bits): the squares of the first
+            ! 4*(n/4) terms are rounded before they are added (its vector
+            ! loop), the last n mod 4 are fused multiply-adds (its scalar
+            ! tail, contracted as this loop is).  The rounded squares are
+            ! stored in z, which is overwritten below, so that no compiler
+            ! can fuse them into the sum.
+            nround = 4 * (n / 4)
+            do g = 1, ng
+                z(1:nround, g) = (raw(1:nround, g) - zmean(g))**2
+            end do
+            zss = 0.0_dp
+            do k = 1, nround
+                do g = 1, ng
+                    zss(g) = zss(g) + z(k, g)
+                end do
+            end do
+            do k = nround + 1, n
+                do g = 1, ng
+                    dev = raw(k, g) - zmean(g)
+                    zss(g) = zss(g) + dev * dev
+                end do
+            end do
+            do g = 1, ng
+                zss(g) = sqrt(zss(g) / real(n, dp))
+                if (zss(g) > 0.0_dp) scale(g) = rms_height / zss(g)
+            end do
+        end if
+        ! (x - mean) * 1 is x - mean exactly: one loop for both cases.
+        do g = 1, ng
+            z(:, g) = (raw(1:n, g) - zmean(g)) * scale(g)
+        end do
+    end subroutine finish_group
+
+    !> nr realizations of an n-site profile with amplitudes amp(k) and
+    !> given phases(k, r) (see transform_one).  z(:, r) has mean 0.  With
     !> rescale each realization is then scaled to RMS exactly rms_height
     !> (left at 0 if it is identically 0); without, the amplitudes are
     !> physical: z_j = sum over both signs of k of B_k exp(2 pi i j k / n),
@@ -115,48 +228,154 @@ contains
         logical, intent(in) :: rescale
         real(dp), intent(in) :: rms_height
         real(dp), intent(in) :: phases(n / 2, nr)
-        real(dp), intent(out) :: z(n, nr)
+        real(dp), intent(inout) :: z(n, nr)
         integer, intent(out) :: status
-        real(dp) :: re(n / 2), im(n / 2), zmean, zrms
-        integer :: k, r, m
+        type(group_buffer) :: work
+        integer :: r0, g
 
-        z = 0.0_dp
+        call start(n, nr, work, status)
+        if (status /= SURF_OK) return
+        do r0 = 0, nr - 1, work%ng
+            do g = 1, min(work%ng, nr - r0)
+                call transform_one(n, amp, phases(:, r0 + g), work%raw(:, g))
+            end do
+            call finish_group(n, min(work%ng, nr - r0), work%ld, work%raw, rescale, &
+                              rms_height, z(:, r0 + 1:))
+        end do
+        call release_group(work)
+    end subroutine synthesize_amplitudes
+
+    !> As synthesize_amplitudes, with the phases of realizations r0 ..
+    !> r0 + nr - 1 drawn here: numpy's Generator(PCG64(child r)).uniform(0,
+    !> span, n/2) of the root SeedSequence (pyfric_random).  words(1:nw):
+    !> the root's entropy words (run entropy padded to at least ps words,
+    !> then its spawn key); root_pool(ps): the root's own pool, which the
+    !> words must mix to (else status SURF_BAD_SEED and nothing is drawn:
+    !> the caller's words are not NumPy's).
+    subroutine synthesize_seeded(n, nr, amp, rescale, rms_height, nw, words, ps, &
+                                 root_pool, r0, span, z, status)
+        integer, intent(in) :: n, nr, nw, ps
+        real(dp), intent(in) :: amp(n / 2)
+        logical, intent(in) :: rescale
+        real(dp), intent(in) :: rms_height, span
+        integer(i8), intent(in) :: words(nw), root_pool(ps), r0
+        real(dp), intent(inout) :: z(n, nr)
+        integer, intent(out) :: status
+        type(group_buffer) :: work
+        type(pcg_jump) :: jump
+        integer(i8) :: pool(ps), hc
+        real(dp), allocatable :: theta(:)
+        integer :: first, g
+
+        call check_seed(nw, words, ps, root_pool, pool, hc, status)
+        if (status /= SURF_OK) return
+        call start(n, nr, work, status)
+        if (status /= SURF_OK) return
+        jump = make_jump()
+        allocate(theta(NLANE * ((n / 2 + NLANE - 1) / NLANE)))
+        do first = 0, nr - 1, work%ng
+            do g = 1, min(work%ng, nr - first)
+                call draw(jump, ps, pool, hc, r0 + first + g - 1, span, theta)
+                call transform_one(n, amp, theta, work%raw(:, g))
+            end do
+            call finish_group(n, min(work%ng, nr - first), work%ld, work%raw, rescale, &
+                              rms_height, z(:, first + 1:))
+        end do
+        call release_group(work)
+    end subroutine synthesize_seeded
+
+    !> The phases alone: theta(:, j) of realization r0 + j - 1, drawn as
+    !> synthesize_seeded draws them.  status SURF_BAD_SIZE, SURF_BAD_SEED.
+    subroutine draw_phases(m, nr, nw, words, ps, root_pool, r0, span, theta, status)
+        integer, intent(in) :: m, nr, nw, ps
+        integer(i8), intent(in) :: words(nw), root_pool(ps), r0
+        real(dp), intent(in) :: span
+        real(dp), intent(out) :: theta(m, nr)
+        integer, intent(out) :: status
+        type(pcg_jump) :: jump
+        integer(i8) :: pool(ps), hc
+        real(dp), allocatable :: buf(:)
+        integer :: j
+
+        theta = 0.0_dp
+        if (m < 1 .or. nr < 1) then
+            status = SURF_BAD_SIZE
+            return
+        end if
+        call check_seed(nw, words, ps, root_pool, pool, hc, status)
+        if (status /= SURF_OK) return
+        jump = make_jump()
+        allocate(buf(NLANE * ((m + NLANE - 1) / NLANE)))
+        do j = 1, nr
+            call draw(jump, ps, pool, hc, r0 + j - 1, span, buf)
+            theta(:, j) = buf(1:m)
+        end do
+    end subroutine draw_phases
+
+    !> The root's pool from its words, checked against NumPy's own.
+    subroutine check_seed(nw, words, ps, root_pool, pool, hc, status)
+        integer, intent(in) :: nw, ps
+        integer(i8), intent(in) :: words(nw), root_pool(ps)
+        integer(i8), intent(out) :: pool(ps), hc
+        integer, intent(out) :: status
+
+        status = SURF_OK
+        pool = 0
+        hc = 0
+        if (ps < 1 .or. nw < ps .or. any(words < 0) .or. any(words > MAX_WORD)) then
+            status = SURF_BAD_SEED
+            return
+        end if
+        call mix_prefix(nw, words, ps, pool, hc)
+        if (any(pool /= root_pool)) status = SURF_BAD_SEED
+    end subroutine check_seed
+
+    !> Phases of child r of the root (pool, hc) into theta (whole blocks).
+    subroutine draw(jump, ps, pool, hc, r, span, theta)
+        type(pcg_jump), intent(in) :: jump
+        integer, intent(in) :: ps
+        integer(i8), intent(in) :: pool(ps), hc, r
+        real(dp), intent(in) :: span
+        real(dp), intent(out) :: theta(:)
+        integer(i8) :: w(0:7), state(0:4), inc(0:4)
+
+        call child_state(ps, pool, hc, r, w)
+        call pcg_seed(jump, w, state, inc)
+        call pcg_uniform(jump, state, inc, span, size(theta) / NLANE, theta)
+    end subroutine draw
+
+    !> Plan and group buffers for nr realizations of size n.
+    subroutine start(n, nr, work, status)
+        integer, intent(in) :: n, nr
+        type(group_buffer), intent(out) :: work
+        integer, intent(out) :: status
+
         if (n < 4 .or. nr < 1) then
             status = SURF_BAD_SIZE
             return
         end if
         call ensure_plan(n, status)
         if (status /= SURF_OK) return
+        ! Up to GROUP_MAX transforms (at most about 4 MB of them) are
+        ! finished together.  Each column starts on a 64-byte boundary, the
+        ! alignment of the plan's own buffers, which FFTW's new-array
+        ! execute requires.
+        work%ng = max(1, min(GROUP_MAX, nr, GROUP_DOUBLES / n))
+        work%ld = 8 * ((n + 7) / 8)
+        work%mem = fftw_alloc_real(int(work%ld, c_size_t) * int(work%ng, c_size_t))
+        if (.not. c_associated(work%mem)) then
+            status = SURF_NO_PLAN
+            return
+        end if
+        call c_f_pointer(work%mem, work%raw, [work%ld, work%ng])
+    end subroutine start
 
-        m = n / 2
-        do r = 1, nr
-            ! Separate cos and sin loops: each vectorises to glibc's SIMD
-            ! libmvec (with -fno-math-errno), which a fused sincos does not;
-            ! the trigonometry is most of the cost of a realization.
-            do k = 1, m
-                re(k) = amp(k) * cos(phases(k, r))
-            end do
-            do k = 1, m
-                im(k) = amp(k) * sin(phases(k, r))
-            end do
-            spec(1) = (0.0_dp, 0.0_dp)
-            spec(2:m + 1) = cmplx(re, im, c_double)
-            if (mod(n, 2) == 0) then
-                spec(m + 1) = cmplx(sign(amp(m), cos(phases(m, r))), &
-                                    0.0_dp, c_double)
-            end if
-            call fftw_execute_dft_c2r(plan, spec, prof)
-            ! The mean is zero by construction (B_0 = 0); subtracting the
-            ! rounding residue makes it zero to the last bit of the sum.
-            zmean = sum(prof) / real(n, dp)
-            z(:, r) = prof - zmean
-            if (rescale) then
-                zrms = sqrt(sum(z(:, r)**2) / real(n, dp))
-                if (zrms > 0.0_dp) then
-                    z(:, r) = z(:, r) * (rms_height / zrms)
-                end if
-            end if
-        end do
-    end subroutine synthesize_amplitudes
+    subroutine release_group(work)
+        type(group_buffer), intent(inout) :: work
+
+        if (c_associated(work%mem)) call fftw_free(work%mem)
+        work%mem = c_null_ptr
+        work%raw => null()
+    end subroutine release_group
 
 end module pyfric_surface

@@ -50,7 +50,9 @@ from .spectra import (
 from .spectra import __all__ as _spectra_names
 from .spectra import _spectrum_values
 from ._kernels import surface_power_law_amplitudes as _surface_power_law_amplitudes
+from ._kernels import surface_phases as _surface_phases
 from ._kernels import surface_synthesize as _surface_synthesize
+from ._kernels import surface_synthesize_seeded as _surface_synthesize_seeded
 
 __all__ = [
     "self_affine",
@@ -71,6 +73,10 @@ __all__ = [
 # --------------------------------------------------------------------------
 # Random phases
 # --------------------------------------------------------------------------
+
+# The seeded kernels' status for entropy words that do not mix to numpy's
+# pool (fortran/kernels.f90): the phases are then drawn by numpy.
+_BAD_SEED = 3
 
 def _root_seed_sequence(seed) -> np.random.SeedSequence:
     """The SeedSequence whose children seed the realizations.
@@ -103,8 +109,81 @@ def _child(root: np.random.SeedSequence, index: int) -> np.random.SeedSequence:
     )
 
 
+# Generator.uniform(0, 2 pi) draws 0 + (2 pi - 0) * u.
+_PHASE_SPAN = 2.0 * np.pi - 0.0
+# The kernels number realizations with 64-bit integers.
+_MAX_REALIZATION = 2**63 - 1
+
+
+def _uint32_words(x) -> list[int]:
+    """SeedSequence's entropy words of x: 32-bit pieces, lowest first.
+
+    The rule numpy.random.SeedSequence applies to its entropy and spawn
+    key: a uint32 array as it is; an int in pieces (0 is one word); a
+    string "0x..." or of decimal digits as that int; a sequence, its
+    elements' words one after the other.
+    """
+    if isinstance(x, np.ndarray) and x.dtype == np.uint32:
+        return [int(w) for w in x.ravel()]
+    if isinstance(x, str):
+        x = int(x, 16) if x.startswith("0x") else int(x)
+    if isinstance(x, (int, np.integer)):
+        x = int(x)
+        words = [x & 0xFFFFFFFF]
+        x >>= 32
+        while x > 0:
+            words.append(x & 0xFFFFFFFF)
+            x >>= 32
+        return words
+    return [w for item in x for w in _uint32_words(item)]
+
+
+def _seed_words(root: np.random.SeedSequence):
+    """The root's words every child's entropy starts with, and its pool.
+
+    A child's entropy is the root's run entropy (zero-padded to the pool
+    size, since a child always has a spawn key), the root's spawn key, then
+    the child's index.  The kernel mixes these words and checks that they
+    give root.pool, numpy's own mixture of them.
+    """
+    run = _uint32_words(root.entropy)
+    run += [0] * (root.pool_size - len(run))
+    words = np.array(run + _uint32_words(root.spawn_key), dtype=np.int64)
+    return words, np.asarray(root.pool, dtype=np.int64)
+
+
+def _phases_numpy(root, n, realizations, first_realization) -> np.ndarray:
+    # The definition of the stream, one Generator per realization: what the
+    # kernels reproduce, and the route for a seed they cannot take.
+    out = np.empty((realizations, n // 2))
+    for j in range(realizations):
+        rng = np.random.Generator(np.random.PCG64(_child(root, first_realization + j)))
+        out[j] = rng.uniform(0.0, 2.0 * np.pi, size=n // 2)
+    return out
+
+
+def _seeded_kernel_args(root, realizations, first_realization):
+    """Keyword arguments of the seeded kernels, or None if they cannot
+    take this root or these realization indices."""
+    if first_realization + realizations - 1 > _MAX_REALIZATION:
+        return None
+    try:
+        words, pool = _seed_words(root)
+    except (TypeError, ValueError, OverflowError):
+        return None
+    if len(words) > 2**31 - 1 or np.any(words < 0) or np.any(words > 0xFFFFFFFF):
+        return None
+    return dict(nw=len(words), words=words, ps=len(pool), root_pool=pool,
+                first=first_realization, span=_PHASE_SPAN)
+
+
 def phases(n, realizations=1, seed=None, *, first_realization=0) -> np.ndarray:
     """Random phases theta_k in [0, 2*pi) of the Fourier coefficients (eq 9).
+
+    Realization ``r`` is ``Generator(PCG64(child)).uniform(0, 2*pi, n // 2)``
+    with ``child`` the ``r``-th child of the root SeedSequence (as
+    ``SeedSequence.spawn`` makes it).  The kernel draws exactly these
+    numbers, bit for bit, without a Generator per realization.
 
     Parameters
     ----------
@@ -127,11 +206,15 @@ def phases(n, realizations=1, seed=None, *, first_realization=0) -> np.ndarray:
     realizations = _v.integer("realizations", realizations, minimum=1)
     first_realization = _v.integer("first_realization", first_realization, minimum=0)
     root = _root_seed_sequence(seed)
-    out = np.empty((realizations, n // 2))
-    for j in range(realizations):
-        rng = np.random.Generator(np.random.PCG64(_child(root, first_realization + j)))
-        out[j] = rng.uniform(0.0, 2.0 * np.pi, size=n // 2)
-    return out
+    args = _seeded_kernel_args(root, realizations, first_realization)
+    if args is not None:
+        theta = np.empty((realizations, n // 2))
+        status = _surface_phases(m=n // 2, nr=realizations, theta=theta.T, **args)
+        if status == 0:
+            return theta
+        if status != _BAD_SEED:
+            raise _v.status_error("surface_phases", status)
+    return _phases_numpy(root, n, realizations, first_realization)
 
 
 # --------------------------------------------------------------------------
@@ -149,20 +232,47 @@ def _check_surface_args(n, length, rms_height, hurst):
 def _synthesize(n, amplitudes, theta, rms_height=None) -> np.ndarray:
     """Profiles (R, n) from amplitudes (n // 2,) and phases (R, n // 2).
 
-    The one route to the Fortran/FFTW kernel: rescaled to RMS exactly
+    The Fortran/FFTW kernel with given phases: rescaled to RMS exactly
     ``rms_height`` when it is given, physical amplitudes otherwise.
     """
     nr = theta.shape[0]
-    # Fortran wants (n//2, R) column-major: the transpose of a C (R, n//2)
-    # array is exactly that, without a copy.  Keywords always: f2py
-    # reorders arguments whose size it can infer.
-    z, status = _surface_synthesize(
+    # Fortran wants (n//2, R) and (n, R) column-major: the transposes of C
+    # (R, n//2) and (R, n) arrays are exactly that, without a copy; z is
+    # filled in place.  Keywords always: f2py reorders arguments whose size
+    # it can infer.
+    z = np.empty((nr, n))
+    status = _surface_synthesize(
         n=n, m=n // 2, nr=nr, amp=amplitudes, rescale=int(rms_height is not None),
-        rms_height=0.0 if rms_height is None else rms_height, phases=theta.T,
+        rms_height=0.0 if rms_height is None else rms_height, phases=theta.T, z=z.T,
     )
     if status != 0:
         raise _v.status_error("surface_synthesize", status)
-    return z.T
+    return z
+
+
+def _synthesize_seeded(n, amplitudes, seed, realizations, first_realization,
+                       rms_height=None) -> np.ndarray:
+    """Profiles (R, n) with the phases of :func:`phases`, in one kernel call.
+
+    The kernel draws each realization's phases itself (the same numbers as
+    :func:`phases`); for a seed it cannot take, the phases are drawn by
+    numpy and synthesised by :func:`_synthesize`, with the same result.
+    """
+    root = _root_seed_sequence(seed)
+    args = _seeded_kernel_args(root, realizations, first_realization)
+    if args is not None:
+        z = np.empty((realizations, n))
+        status = _surface_synthesize_seeded(
+            n=n, m=n // 2, nr=realizations, amp=amplitudes,
+            rescale=int(rms_height is not None),
+            rms_height=0.0 if rms_height is None else rms_height, z=z.T, **args,
+        )
+        if status == 0:
+            return z
+        if status != _BAD_SEED:
+            raise _v.status_error("surface_synthesize_seeded", status)
+    theta = _phases_numpy(root, n, realizations, first_realization)
+    return _synthesize(n, amplitudes, theta, rms_height)
 
 
 def _power_law_amplitudes(n, hurst) -> np.ndarray:
@@ -235,8 +345,10 @@ def self_affine(
         Heights z0 in metres.  Site i sits at x = i*dx.
     """
     n, length, rms_height, hurst = _check_surface_args(n, length, rms_height, hurst)
-    theta = phases(n, realizations, seed, first_realization=first_realization)
-    return synthesize_from_phases(n, rms_height, hurst, theta)
+    realizations = _v.integer("realizations", realizations, minimum=1)
+    first_realization = _v.integer("first_realization", first_realization, minimum=0)
+    return _synthesize_seeded(n, _power_law_amplitudes(n, hurst), seed, realizations,
+                              first_realization, rms_height)
 
 
 def from_spectrum(
@@ -304,8 +416,8 @@ def from_spectrum(
             f"spectrum is 0 at every q_k in [{q[0]:g}, {q[-1]:g}] 1/m (n = {n}, "
             f"length = {length:g} m): there is nothing to rescale to rms_height"
         )
-    theta = phases(n, realizations, seed, first_realization=first_realization)
-    return _synthesize(n, np.sqrt(c1d * dq), theta, rms_height)
+    return _synthesize_seeded(n, np.sqrt(c1d * dq), seed, realizations, first_realization,
+                              rms_height)
 
 
 # --------------------------------------------------------------------------
