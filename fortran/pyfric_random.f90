@@ -292,6 +292,7 @@ contains
                 hi = ior(ior(shiftr(s2, 12), shiftl(s3, 14)), shiftl(s4, 40))
                 rot = shiftr(s4, 18)
                 lo = ieor(hi, lo)
+                ! rotate right by rot (rot = 0: both halves are lo itself)
                 lo = ior(shiftr(lo, int(rot)), shiftl(lo, int(iand(64_i8 - rot, 63_i8))))
                 theta(j, b) = span * (real(shiftr(lo, 11), dp) * 2.0_dp**(-53))
                 ! The state NLANE draws on: muladd written out, so that the

@@ -11,6 +11,30 @@ import numpy as np
 from scipy.special import lambertw
 
 
+def phases_numpy(n, realizations, root, first_realization=0):
+    """Phases (R, n//2) as docs/model.md section 2 defines them, with numpy alone.
+
+    Realization r draws ``uniform(0, 2 pi, n//2)`` from a ``Generator``
+    on ``PCG64`` seeded by child r of the SeedSequence ``root``.  The
+    children are numpy's own ``spawn`` of a fresh copy of the root (so the
+    root is not mutated); indices too large to spawn up to are made as
+    spawn documents them, the root's spawn key extended by r.
+    """
+    def fresh():
+        return np.random.SeedSequence(root.entropy, spawn_key=root.spawn_key,
+                                      pool_size=root.pool_size)
+
+    last = first_realization + realizations
+    if last <= 4096:
+        children = fresh().spawn(last)[first_realization:]
+    else:
+        children = [np.random.SeedSequence(root.entropy, spawn_key=(*root.spawn_key, r),
+                                           pool_size=root.pool_size)
+                    for r in range(first_realization, last)]
+    return np.array([np.random.Generator(np.random.PCG64(c)).uniform(0.0, 2.0 * np.pi, n // 2)
+                     for c in children]).reshape(realizations, n // 2)
+
+
 def synthesize_numpy(n, rms_height, hurst, theta):
     """Profiles from phases theta (R, n//2) by numpy.fft.irfft (docs/model.md section 2)."""
     theta = np.atleast_2d(theta)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from pyfric import surface
-from reference import synthesize_numpy
+from reference import phases_numpy, synthesize_numpy
 
 PAPER = dict(n=5000, length=0.01, rms_height=0.5e-6)
 
@@ -63,6 +63,43 @@ def test_reproducible_and_independent_of_batch():
     assert np.array_equal(chunk, a[50:60])
     # realizations differ from each other
     assert not np.allclose(a[0], a[1])
+
+
+@pytest.mark.parametrize("n", [4, 5, 6, 7, 8, 9, 10, 11, 63, 64, 4097, 5000])
+def test_phases_drawn_in_the_kernel_give_the_same_bits(n):
+    # self_affine and from_spectrum draw their phases inside the kernel;
+    # with numpy's phases passed in, the other kernel must give every bit
+    # back, rescaled or physical (the sum of squares rounds term by term as
+    # it always has: its last n mod 4 terms are fused, hence n = 4 .. 11)
+    root = np.random.SeedSequence(2**64 + 5)
+    theta = phases_numpy(n, 11, root, 3)
+    z = surface.self_affine(n, 0.01, 0.5e-6, 0.7, realizations=11, seed=2**64 + 5,
+                            first_realization=3)
+    assert np.array_equal(z, surface.synthesize_from_phases(n, 0.5e-6, 0.7, theta))
+    dq = 2 * np.pi / 0.01
+    amp = np.sqrt((dq * np.arange(1, n // 2 + 1)) ** -2.0 * dq)  # from_spectrum's steps
+    for rms in (None, 1e-6):
+        z = surface.from_spectrum(lambda q: q**-2.0, n, 0.01, realizations=11,
+                                  seed=2**64 + 5, rms_height=rms, first_realization=3)
+        assert np.array_equal(z, surface._synthesize(n, amp, theta, rms))
+
+
+def test_realization_alone_is_the_same_in_every_place_of_a_batch():
+    # the kernel finishes realizations in groups; a realization's bits must
+    # not depend on its place in a group, nor on the group's size
+    batch = surface.self_affine(hurst=0.7, realizations=19, seed=8, **PAPER)
+    for r in range(19):
+        alone = surface.self_affine(hurst=0.7, seed=8, first_realization=r, **PAPER)
+        assert np.array_equal(alone[0], batch[r])
+    for first, count in ((1, 9), (2, 17), (10, 3)):
+        chunk = surface.self_affine(hurst=0.7, realizations=count, seed=8,
+                                    first_realization=first, **PAPER)
+        assert np.array_equal(chunk, batch[first:first + count])
+    physical = surface.from_spectrum(lambda q: q**-3.0, 1000, 0.01, realizations=19, seed=8)
+    for first, count in ((0, 1), (3, 9), (18, 1)):
+        chunk = surface.from_spectrum(lambda q: q**-3.0, 1000, 0.01, realizations=count,
+                                      seed=8, first_realization=first)
+        assert np.array_equal(chunk, physical[first:first + count])
 
 
 def test_seed_kinds():
