@@ -167,8 +167,9 @@ contains
         logical, intent(in) :: rescale
         real(dp), intent(in) :: rms_height
         real(dp), intent(out) :: z(n, ng)
-        real(dp) :: zsum(ng), zmean(ng), zss(ng), scale(ng), dev
-        integer :: k, g, nround
+        integer, parameter :: CHUNK = 512
+        real(dp) :: zsum(ng), zmean(ng), zss(ng), scale(ng), square(CHUNK, ng), dev, zrms
+        integer :: k, g, nround, k0, nk
 
         zsum = 0.0_dp
         do k = 1, n
@@ -185,17 +186,20 @@ contains
             ! it (a realization keeps its bits): the squares of the first
             ! 4*(n/4) terms are rounded before they are added (its vector
             ! loop), the last n mod 4 are fused multiply-adds (its scalar
-            ! tail, contracted as this loop is).  The rounded squares are
-            ! stored in z, which is overwritten below, so that no compiler
-            ! can fuse them into the sum.
+            ! tail, contracted as the loop below is).  The rounded squares
+            ! go through a small buffer, a chunk at a time, so that the
+            ! compiler cannot contract them into the sum.
             nround = 4 * (n / 4)
-            do g = 1, ng
-                z(1:nround, g) = (raw(1:nround, g) - zmean(g))**2
-            end do
             zss = 0.0_dp
-            do k = 1, nround
+            do k0 = 1, nround, CHUNK
+                nk = min(CHUNK, nround - k0 + 1)
                 do g = 1, ng
-                    zss(g) = zss(g) + z(k, g)
+                    square(1:nk, g) = (raw(k0:k0 + nk - 1, g) - zmean(g))**2
+                end do
+                do k = 1, nk
+                    do g = 1, ng
+                        zss(g) = zss(g) + square(k, g)
+                    end do
                 end do
             end do
             do k = nround + 1, n
@@ -205,8 +209,8 @@ contains
                 end do
             end do
             do g = 1, ng
-                zss(g) = sqrt(zss(g) / real(n, dp))
-                if (zss(g) > 0.0_dp) scale(g) = rms_height / zss(g)
+                zrms = sqrt(zss(g) / real(n, dp))
+                if (zrms > 0.0_dp) scale(g) = rms_height / zrms
             end do
         end if
         ! (x - mean) * 1 is x - mean exactly: one loop for both cases.
