@@ -55,6 +55,7 @@ from pathlib import Path
 CHAIN = "fortran/pyfric_chain.f90"
 THERMAL_F90 = "fortran/pyfric_thermal.f90"
 SURFACE_F90 = "fortran/pyfric_surface.f90"
+RANDOM_F90 = "fortran/pyfric_random.f90"
 
 
 @dataclass(frozen=True)
@@ -188,8 +189,21 @@ MUTANTS = [
            "amp(k) = real(k, dp)**(-(hurst + 0.5_dp))", "amp(k) = real(k, dp)**(-(hurst + 1.0_dp))",
            "spectrum amplitude k^(-H-1) instead of k^(-H-1/2)"),
     Mutant("surface-nyquist-sign", SURFACE_F90,
-           "sign(amp(m), cos(phases(m, r)))", "sign(amp(m), sin(phases(m, r)))",
+           "sign(amp(m), cos(phases(m)))", "sign(amp(m), sin(phases(m)))",
            "Nyquist coefficient's sign from sin(theta), not cos(theta)"),
+    Mutant("seedseq-mult-b", RANDOM_F90,
+           "MULT_B = int(z'58f38ded', i8)", "MULT_B = int(z'58f38dee', i8)",
+           "generate_state's hash multiplier off by one: not numpy's phases"),
+    Mutant("seedseq-child-index-words", RANDOM_F90,
+           "rest = shiftr(rest, 32)", "rest = shiftr(rest, 31)",
+           "a realization index split into 31-bit words, not numpy's 32"),
+    Mutant("seedseq-no-padding", "pyfric/surface.py",
+           "    run += [0] * (root.pool_size - len(run))\n", "",
+           "the child's run entropy not zero-padded to the pool size"),
+    Mutant("pcg-output-rotation", RANDOM_F90,
+           "lo = ior(shiftr(lo, int(rot)), shiftl(lo, int(iand(64_i8 - rot, 63_i8))))",
+           "lo = ior(shiftl(lo, int(rot)), shiftr(lo, int(iand(64_i8 - rot, 63_i8))))",
+           "PCG64's XSL RR output rotated left instead of right"),
     Mutant("v_h-conversion-swapped", "pyfric/material.py",
            "return v_h * self.shear_modulus * rms_height / (self.viscosity * rms_slope)",
            "return v_h * self.shear_modulus * rms_slope / (self.viscosity * rms_height)",
