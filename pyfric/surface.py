@@ -250,15 +250,15 @@ def _synthesize(n, amplitudes, theta, rms_height=None) -> np.ndarray:
     return z
 
 
-def _synthesize_seeded(n, amplitudes, seed, realizations, first_realization,
+def _synthesize_seeded(n, amplitudes, root, realizations, first_realization,
                        rms_height=None) -> np.ndarray:
     """Profiles (R, n) with the phases of :func:`phases`, in one kernel call.
 
     The kernel draws each realization's phases itself (the same numbers as
     :func:`phases`); for a seed it cannot take, the phases are drawn by
     numpy and synthesised by :func:`_synthesize`, with the same result.
+    ``root`` is the root SeedSequence (:func:`_root_seed_sequence`).
     """
-    root = _root_seed_sequence(seed)
     args = _seeded_kernel_args(root, realizations, first_realization)
     if args is not None:
         z = np.empty((realizations, n))
@@ -347,7 +347,8 @@ def self_affine(
     n, length, rms_height, hurst = _check_surface_args(n, length, rms_height, hurst)
     realizations = _v.integer("realizations", realizations, minimum=1)
     first_realization = _v.integer("first_realization", first_realization, minimum=0)
-    return _synthesize_seeded(n, _power_law_amplitudes(n, hurst), seed, realizations,
+    root = _root_seed_sequence(seed)
+    return _synthesize_seeded(n, _power_law_amplitudes(n, hurst), root, realizations,
                               first_realization, rms_height)
 
 
@@ -416,7 +417,8 @@ def from_spectrum(
             f"spectrum is 0 at every q_k in [{q[0]:g}, {q[-1]:g}] 1/m (n = {n}, "
             f"length = {length:g} m): there is nothing to rescale to rms_height"
         )
-    return _synthesize_seeded(n, np.sqrt(c1d * dq), seed, realizations, first_realization,
+    root = _root_seed_sequence(seed)
+    return _synthesize_seeded(n, np.sqrt(c1d * dq), root, realizations, first_realization,
                               rms_height)
 
 

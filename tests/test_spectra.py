@@ -286,7 +286,9 @@ def test_from_spectrum_bad_input_names_argument(change, name, monkeypatch):
     def boom(**kwargs):
         raise AssertionError("kernel called with invalid input")
 
-    monkeypatch.setattr(surface, "_surface_synthesize", boom)
+    for kernel in ("_surface_synthesize", "_surface_synthesize_seeded", "_surface_phases",
+                   "_surface_power_law_amplitudes"):
+        monkeypatch.setattr(surface, kernel, boom)
     args = dict(spectrum=GOOD_TABLE, n=1000, length=1e-3)
     args.update(change)
     with pytest.raises(ValueError, match=name):

@@ -163,6 +163,11 @@ BAD = [
     (dict(hurst=np.inf), "hurst"),
     (dict(realizations=0), "realizations"),
     (dict(realizations=2.5), "realizations"),
+    (dict(first_realization=-1), "first_realization"),
+    (dict(first_realization=1.5), "first_realization"),
+    (dict(seed=-3), "seed"),
+    (dict(seed="x"), "seed"),
+    (dict(seed=1.0), "seed"),
 ]
 
 
@@ -171,7 +176,9 @@ def test_bad_input_names_argument(change, name, monkeypatch):
     def boom(**kwargs):  # nothing may reach Fortran
         raise AssertionError("kernel called with invalid input")
 
-    monkeypatch.setattr(surface, "_surface_synthesize", boom)
+    for kernel in ("_surface_synthesize", "_surface_synthesize_seeded", "_surface_phases",
+                   "_surface_power_law_amplitudes"):
+        monkeypatch.setattr(surface, kernel, boom)
     args = dict(n=5000, length=0.01, rms_height=0.5e-6, hurst=0.7, realizations=1)
     args.update(change)
     with pytest.raises(ValueError, match=name):
