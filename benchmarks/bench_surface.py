@@ -17,8 +17,6 @@ From a tabulated spectrum (issue 11): surface.from_spectrum end to end
 same steps in NumPy (numpy's phases, numpy.fft.irfft).
 """
 
-import time
-
 import numpy as np
 from _timing import best_time, row
 
@@ -27,29 +25,14 @@ from reference import phases_numpy, synthesize_numpy
 from reference_spectra import loglog_table, synthesize_amplitudes_numpy
 
 
-def interleaved_best(funcs, *, rounds=7, min_time=0.2):
+def interleaved_best(funcs, *, rounds=7):
     """Best time of one call of each function, in rounds that alternate.
 
     Returns (best, per_round): best[i] the best time of funcs[i] in s, and
     per_round[j][i] its time in round j, so that ratios can be taken within
     a round, when the machine's load was the same for both.
     """
-    for func in funcs:
-        func()  # warm-up: plans, caches
-    per_round = []
-    for _ in range(rounds):
-        times = []
-        for func in funcs:
-            count = 0
-            start = time.perf_counter()
-            while True:
-                func()
-                count += 1
-                elapsed = time.perf_counter() - start
-                if elapsed >= min_time:
-                    break
-            times.append(elapsed / count)
-        per_round.append(times)
+    per_round = [[best_time(func, repeat=1) for func in funcs] for _ in range(rounds)]
     best = [min(t[i] for t in per_round) for i in range(len(funcs))]
     return best, per_round
 

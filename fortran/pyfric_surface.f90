@@ -53,6 +53,16 @@ module pyfric_surface
     !> A 32-bit entropy word, as numpy.random.SeedSequence holds it.
     integer(i8), parameter :: MAX_WORD = 4294967295_i8
 
+    !> Where the phases of realizations r0, r0 + 1, ... come from: the
+    !> root SeedSequence's pool and hash constant after its own words, and
+    !> PCG64's step constants.
+    type :: phase_stream
+        type(pcg_jump) :: jump
+        integer(i8), allocatable :: pool(:)
+        integer(i8) :: hc = 0, r0 = 0
+        real(dp) :: span = 0.0_dp
+    end type phase_stream
+
     !> Transforms waiting to be finished: raw(1:n, g), g = 1 .. ng, each
     !> column 64-byte aligned (ld a multiple of 8).
     type :: group_buffer
@@ -234,19 +244,8 @@ contains
         real(dp), intent(in) :: phases(n / 2, nr)
         real(dp), intent(inout) :: z(n, nr)
         integer, intent(out) :: status
-        type(group_buffer) :: work
-        integer :: r0, g
 
-        call start(n, nr, work, status)
-        if (status /= SURF_OK) return
-        do r0 = 0, nr - 1, work%ng
-            do g = 1, min(work%ng, nr - r0)
-                call transform_one(n, amp, phases(:, r0 + g), work%raw(:, g))
-            end do
-            call finish_group(n, min(work%ng, nr - r0), work%ld, work%raw, rescale, &
-                              rms_height, z(:, r0 + 1:))
-        end do
-        call release_group(work)
+        call synthesize_groups(n, nr, amp, rescale, rms_height, z, status, phases=phases)
     end subroutine synthesize_amplitudes
 
     !> As synthesize_amplitudes, with the phases of realizations r0 ..
@@ -265,27 +264,11 @@ contains
         integer(i8), intent(in) :: words(nw), root_pool(ps), r0
         real(dp), intent(inout) :: z(n, nr)
         integer, intent(out) :: status
-        type(group_buffer) :: work
-        type(pcg_jump) :: jump
-        integer(i8) :: pool(ps), hc
-        real(dp), allocatable :: theta(:)
-        integer :: first, g
+        type(phase_stream) :: stream
 
-        call check_seed(nw, words, ps, root_pool, pool, hc, status)
+        call open_stream(nw, words, ps, root_pool, r0, span, stream, status)
         if (status /= SURF_OK) return
-        call start(n, nr, work, status)
-        if (status /= SURF_OK) return
-        jump = make_jump()
-        allocate(theta(NLANE * ((n / 2 + NLANE - 1) / NLANE)))
-        do first = 0, nr - 1, work%ng
-            do g = 1, min(work%ng, nr - first)
-                call draw(jump, ps, pool, hc, r0 + first + g - 1, span, theta)
-                call transform_one(n, amp, theta, work%raw(:, g))
-            end do
-            call finish_group(n, min(work%ng, nr - first), work%ld, work%raw, rescale, &
-                              rms_height, z(:, first + 1:))
-        end do
-        call release_group(work)
+        call synthesize_groups(n, nr, amp, rescale, rms_height, z, status, stream=stream)
     end subroutine synthesize_seeded
 
     !> The phases alone: theta(:, j) of realization r0 + j - 1, drawn as
@@ -294,58 +277,90 @@ contains
         integer, intent(in) :: m, nr, nw, ps
         integer(i8), intent(in) :: words(nw), root_pool(ps), r0
         real(dp), intent(in) :: span
-        real(dp), intent(out) :: theta(m, nr)
+        real(dp), intent(inout) :: theta(m, nr)
         integer, intent(out) :: status
-        type(pcg_jump) :: jump
-        integer(i8) :: pool(ps), hc
+        type(phase_stream) :: stream
         real(dp), allocatable :: buf(:)
         integer :: j
 
-        theta = 0.0_dp
         if (m < 1 .or. nr < 1) then
             status = SURF_BAD_SIZE
             return
         end if
-        call check_seed(nw, words, ps, root_pool, pool, hc, status)
+        call open_stream(nw, words, ps, root_pool, r0, span, stream, status)
         if (status /= SURF_OK) return
-        jump = make_jump()
         allocate(buf(NLANE * ((m + NLANE - 1) / NLANE)))
         do j = 1, nr
-            call draw(jump, ps, pool, hc, r0 + j - 1, span, buf)
+            call draw(stream, j, buf)
             theta(:, j) = buf(1:m)
         end do
     end subroutine draw_phases
 
-    !> The root's pool from its words, checked against NumPy's own.
-    subroutine check_seed(nw, words, ps, root_pool, pool, hc, status)
+    !> The one loop over realizations, in groups: each realization is
+    !> transformed with the given phases(:, r) or with the phases drawn
+    !> from stream, then each group is finished.
+    subroutine synthesize_groups(n, nr, amp, rescale, rms_height, z, status, phases, stream)
+        integer, intent(in) :: n, nr
+        real(dp), intent(in) :: amp(n / 2)
+        logical, intent(in) :: rescale
+        real(dp), intent(in) :: rms_height
+        real(dp), intent(inout) :: z(n, nr)
+        integer, intent(out) :: status
+        real(dp), intent(in), optional :: phases(n / 2, nr)
+        type(phase_stream), intent(in), optional :: stream
+        type(group_buffer) :: work
+        real(dp), allocatable :: theta(:)
+        integer :: first, g, ng
+
+        call start(n, nr, work, status)
+        if (status /= SURF_OK) return
+        if (present(stream)) allocate(theta(NLANE * ((n / 2 + NLANE - 1) / NLANE)))
+        do first = 0, nr - 1, work%ng
+            ng = min(work%ng, nr - first)
+            do g = 1, ng
+                if (present(stream)) then
+                    call draw(stream, first + g, theta)
+                    call transform_one(n, amp, theta, work%raw(:, g))
+                else
+                    call transform_one(n, amp, phases(:, first + g), work%raw(:, g))
+                end if
+            end do
+            call finish_group(n, ng, work%ld, work%raw, rescale, rms_height, z(:, first + 1:))
+        end do
+        call release_group(work)
+    end subroutine synthesize_groups
+
+    !> The stream of realizations r0, r0 + 1, ... of a root SeedSequence:
+    !> its pool mixed from its words and checked against NumPy's own.
+    subroutine open_stream(nw, words, ps, root_pool, r0, span, stream, status)
         integer, intent(in) :: nw, ps
-        integer(i8), intent(in) :: words(nw), root_pool(ps)
-        integer(i8), intent(out) :: pool(ps), hc
+        integer(i8), intent(in) :: words(nw), root_pool(ps), r0
+        real(dp), intent(in) :: span
+        type(phase_stream), intent(out) :: stream
         integer, intent(out) :: status
 
+        status = SURF_BAD_SEED
+        if (ps < 1 .or. nw < ps .or. any(words < 0) .or. any(words > MAX_WORD)) return
+        allocate(stream%pool(ps))
+        call mix_prefix(nw, words, ps, stream%pool, stream%hc)
+        if (any(stream%pool /= root_pool)) return
+        stream%jump = make_jump()
+        stream%r0 = r0
+        stream%span = span
         status = SURF_OK
-        pool = 0
-        hc = 0
-        if (ps < 1 .or. nw < ps .or. any(words < 0) .or. any(words > MAX_WORD)) then
-            status = SURF_BAD_SEED
-            return
-        end if
-        call mix_prefix(nw, words, ps, pool, hc)
-        if (any(pool /= root_pool)) status = SURF_BAD_SEED
-    end subroutine check_seed
+    end subroutine open_stream
 
-    !> Phases of child r of the root (pool, hc) into theta (whole blocks).
-    subroutine draw(jump, ps, pool, hc, r, span, theta)
-        type(pcg_jump), intent(in) :: jump
-        integer, intent(in) :: ps
-        integer(i8), intent(in) :: pool(ps), hc, r
-        real(dp), intent(in) :: span
+    !> The phases of the j-th realization of the stream (child r0 + j - 1)
+    !> into theta (whole blocks of NLANE draws).
+    subroutine draw(stream, j, theta)
+        type(phase_stream), intent(in) :: stream
+        integer, intent(in) :: j
         real(dp), intent(out) :: theta(:)
         integer(i8) :: w(0:7), state(0:4), inc(0:4)
 
-        call child_state(ps, pool, hc, r, w)
-        call pcg_seed(jump, w, state, inc)
-        call pcg_uniform(jump, state, inc, span, size(theta) / NLANE, theta)
+        call child_state(size(stream%pool), stream%pool, stream%hc, stream%r0 + j - 1, w)
+        call pcg_seed(stream%jump, w, state, inc)
+        call pcg_uniform(stream%jump, state, inc, stream%span, size(theta) / NLANE, theta)
     end subroutine draw
 
     !> Plan and group buffers for nr realizations of size n.
