@@ -164,14 +164,15 @@ def _phases_numpy(root, n, realizations, first_realization) -> np.ndarray:
 
 def _seeded_kernel_args(root, realizations, first_realization):
     """Keyword arguments of the seeded kernels, or None if they cannot
-    take this root or these realization indices."""
+    take this root (a subclass of SeedSequence may draw otherwise) or these
+    realization indices."""
+    if type(root) is not np.random.SeedSequence:
+        return None
     if first_realization + realizations - 1 > _MAX_REALIZATION:
         return None
     try:
         words, pool = _seed_words(root)
-    except (TypeError, ValueError, OverflowError):
-        return None
-    if len(words) > 2**31 - 1 or np.any(words < 0) or np.any(words > 0xFFFFFFFF):
+    except (AttributeError, TypeError, ValueError, OverflowError):
         return None
     return dict(nw=len(words), words=words, ps=len(pool), root_pool=pool,
                 first=first_realization, span=_PHASE_SPAN)

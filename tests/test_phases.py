@@ -121,3 +121,12 @@ def test_indices_past_64_bits_are_drawn_by_numpy():
     assert surface._seeded_kernel_args(root, 2, first) is None
     assert np.array_equal(surface.phases(10, 2, 0, first_realization=first),
                           phases_numpy(10, 2, root, first))
+
+
+def test_a_seedsequence_subclass_is_drawn_by_numpy():
+    class Reseeded(np.random.SeedSequence):  # may generate its state otherwise
+        pass
+
+    root = Reseeded(4)
+    assert surface._seeded_kernel_args(root, 2, 0) is None
+    assert np.array_equal(surface.phases(12, 2, root), phases_numpy(12, 2, Reseeded(4)))
