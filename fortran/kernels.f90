@@ -89,3 +89,75 @@ subroutine thermal_solve(n, phi, xi, status)
 
     call solve_consistency(n, phi, xi, status)
 end subroutine thermal_solve
+
+!> Steady states of the generalized Maxwell (Prony) chain on one profile
+!> for a grid of indentations d(nd) x velocities v(nv) (docs/model.md
+!> section 8).  Material: equilibrium modulus G_inf (Pa, > 0 when
+!> periodic), m arms with moduli G_k (Pa, >= 0) and relaxation times tau_k
+!> (s, > 0), parallel dashpot viscosity eta_p (Pa s, >= 0); m = 0 with
+!> eta_p > 0 is the Kelvin element.  The arm arrays have length ma >= 1
+!> and m <= ma of them are used (f2py cannot pass empty arrays).  periodic: 1 periodic profile (exact
+!> periodic steady state), 0 single asperity (material enters undeformed
+!> at the right end).  Outputs (nd, nv): normal force fn (N), signed
+!> tangential sum fxs = sum f*slope (N), contact count nc, sum of contact
+!> slope**2 s2, and the passes each steady state took (negative: not
+!> converged).  status: 0 ok, 1 bad sizes, 2 bad parameters, 3 some case
+!> did not converge.
+subroutine prony_grid(n, z0, dx, periodic, nd, d, nv, v, ma, m, &
+                      equilibrium_modulus, moduli, relaxation_times, viscosity, &
+                      fn, fxs, nc, s2, passes, status)
+    use pyfric_prony, only: prony_steady_grid
+    implicit none
+    integer, intent(in) :: n, periodic, nd, nv, ma, m
+    double precision, intent(in) :: z0(n), dx, d(nd), v(nv)
+    double precision, intent(in) :: equilibrium_modulus, viscosity
+    double precision, intent(in) :: moduli(ma), relaxation_times(ma)
+    double precision, intent(out) :: fn(nd, nv), fxs(nd, nv), s2(nd, nv)
+    integer, intent(out) :: nc(nd, nv), passes(nd, nv)
+    integer, intent(out) :: status
+    double precision :: ncd(nd, nv)
+!f2py threadsafe
+
+    if (m < 0 .or. m > ma) then
+        fn = 0.0d0
+        fxs = 0.0d0
+        s2 = 0.0d0
+        nc = 0
+        passes = 0
+        status = 1
+        return
+    end if
+    call prony_steady_grid(n, z0, dx, periodic /= 0, nd, d, nv, v, m, &
+                           equilibrium_modulus, moduli(1:m), relaxation_times(1:m), &
+                           viscosity, fn, fxs, ncd, s2, passes, status)
+    nc = nint(ncd)
+end subroutine prony_grid
+
+!> One steady state (d, v) of the Prony chain with the state of every
+!> site: compression w(n) (m), force f(n) (N), contact flag contact(n),
+!> passes as prony_grid.  Arguments and status as prony_grid.
+subroutine prony_profile(n, z0, dx, periodic, d, v, ma, m, equilibrium_modulus, &
+                         moduli, relaxation_times, viscosity, w, f, contact, &
+                         passes, status)
+    use pyfric_prony, only: prony_steady_profile
+    implicit none
+    integer, intent(in) :: n, periodic, ma, m
+    double precision, intent(in) :: z0(n), dx, d, v
+    double precision, intent(in) :: equilibrium_modulus, viscosity
+    double precision, intent(in) :: moduli(ma), relaxation_times(ma)
+    double precision, intent(out) :: w(n), f(n)
+    integer, intent(out) :: contact(n), passes, status
+!f2py threadsafe
+
+    if (m < 0 .or. m > ma) then
+        w = 0.0d0
+        f = 0.0d0
+        contact = 0
+        passes = 0
+        status = 1
+        return
+    end if
+    call prony_steady_profile(n, z0, dx, periodic /= 0, d, v, m, &
+                              equilibrium_modulus, moduli(1:m), relaxation_times(1:m), &
+                              viscosity, w, f, contact, passes, status)
+end subroutine prony_profile
