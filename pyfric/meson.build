@@ -67,6 +67,16 @@ py.install_sources(
     'reproduction.py',
     'sweeps.py',
     'thermal.py',
+    'prony.py',
+    'prony_contact.py',
+    'shift.py',
+    'datasets.py',
   ],
   subdir: 'pyfric',
+)
+
+# Measured data read by pyfric.datasets (provenance and licence inside).
+py.install_sources(
+  ['data/README.md', 'data/dma_master_curve.csv', 'data/dma_shift_factors.csv'],
+  subdir: 'pyfric/data',
 )
