@@ -25,12 +25,21 @@ thermal
 sweeps
     :func:`sweep`: labelled, resumable, parallel parameter sweeps
     (xarray Dataset, netCDF).
+prony, shift, prony_contact
+    A real rubber (docs/model.md section 8): :class:`PronyMaterial`, the
+    generalized Maxwell elastomer and its fit to a DMA master curve; the
+    shift factors :class:`WLF`, :class:`Arrhenius`, :class:`TabulatedShift`;
+    its exact periodic steady state (through :mod:`contact`).
+datasets
+    Measured data shipped with pyfric (a DMA master curve, shift factors).
 """
 
 from importlib.metadata import PackageNotFoundError, version as _version
 
-from . import cone, contact, estimates, surface, thermal
+from . import cone, contact, datasets, estimates, prony, shift, surface, thermal
 from .material import PAPER_MATERIAL, Material
+from .prony import PronyMaterial
+from .shift import WLF, Arrhenius, TabulatedShift
 from .sweeps import sweep
 
 try:
@@ -41,6 +50,13 @@ except PackageNotFoundError:  # running from a source tree without install
 __all__ = [
     "Material",
     "PAPER_MATERIAL",
+    "PronyMaterial",
+    "WLF",
+    "Arrhenius",
+    "TabulatedShift",
+    "datasets",
+    "prony",
+    "shift",
     "cone",
     "contact",
     "estimates",

@@ -15,6 +15,7 @@ from . import _validate as _v
 from ._kernels import chain_grid as _chain_grid
 from ._kernels import chain_profile as _chain_profile
 from .material import Material
+from .prony import PronyMaterial
 
 __all__ = [
     "SteadyState",
@@ -161,7 +162,9 @@ def steady_state(
         d in m (>= 0), measured from the mean line z0 = 0 (eq 19).
     velocity : float or array_like (nv,)
         v0 in m/s (>= 0); 0 is the elastic limit.
-    material : Material
+    material : Material or PronyMaterial
+        A PronyMaterial (docs/model.md section 8) is solved by
+        :func:`pyfric.prony_contact.steady_state`.
     periodic : bool
         True: periodic profile, exact one-pass steady state.  False: a
         single asperity; undeformed material enters at the right end (the
@@ -179,6 +182,10 @@ def steady_state(
     SteadyState
         Fields of shape (nd, nv).
     """
+    if isinstance(material, PronyMaterial):  # docs/model.md section 8
+        from . import prony_contact
+        return prony_contact.steady_state(profile, dx, indentation, velocity, material,
+                                          periodic=periodic, heating=heating)
     z0, dx = _check_profile(profile, dx)
     material = _check_material(material)
     mode = _check_heating(heating, material)
@@ -258,6 +265,10 @@ def steady_profile(
     Arguments as :func:`steady_state`, with scalar ``indentation`` and
     ``velocity``.
     """
+    if isinstance(material, PronyMaterial):  # docs/model.md section 8
+        from . import prony_contact
+        return prony_contact.steady_profile(profile, dx, indentation, velocity, material,
+                                            periodic=periodic, heating=heating)
     z0, dx = _check_profile(profile, dx)
     material = _check_material(material)
     mode = _check_heating(heating, material)
