@@ -161,3 +161,52 @@ subroutine prony_profile(n, z0, dx, periodic, d, v, ma, m, equilibrium_modulus, 
                               equilibrium_modulus, moduli(1:m), relaxation_times(1:m), &
                               viscosity, w, f, contact, passes, status)
 end subroutine prony_profile
+
+!> E - I for the free step of the Prony chain over dt (docs/model.md
+!> section 8): x1(0:m, 0:m) over the state (w, u_1..u_m), E the exact
+!> solution of the free linear system.  For tests.  Arguments as
+!> prony_grid; status 0 ok, 1 bad sizes, 2 bad parameters.
+subroutine prony_free_increment(ma, m, equilibrium_modulus, moduli, relaxation_times, &
+                                viscosity, dt, x1, status)
+    use pyfric_prony, only: prony_free_step
+    implicit none
+    integer, intent(in) :: ma, m
+    double precision, intent(in) :: equilibrium_modulus, viscosity, dt
+    double precision, intent(in) :: moduli(ma), relaxation_times(ma)
+    double precision, intent(out) :: x1(m + 1, m + 1)
+    integer, intent(out) :: status
+
+    if (m < 0 .or. m > ma) then
+        x1 = 0.0d0
+        status = 1
+        return
+    end if
+    call prony_free_step(m, equilibrium_modulus, moduli(1:m), relaxation_times(1:m), &
+                         viscosity, dt, x1, status)
+end subroutine prony_free_increment
+
+!> One periodic pass of the Prony chain from the state x0 = (w, u_1..u_m)
+!> after the deepest site (docs/model.md section 8), for tests: its
+!> residual r = x_N - x_0, y = P - I of the pass map for its contact set
+!> and its runs (runs(1) their number, runs(2:) lengths, + contact, -
+!> free).  Arguments as prony_grid.
+subroutine prony_pass_map(n, z0, dx, d, v, ma, m, equilibrium_modulus, moduli, &
+                          relaxation_times, viscosity, x0, r, y, runs, status)
+    use pyfric_prony, only: prony_pass
+    implicit none
+    integer, intent(in) :: n, ma, m
+    double precision, intent(in) :: z0(n), dx, d, v, equilibrium_modulus, viscosity
+    double precision, intent(in) :: moduli(ma), relaxation_times(ma), x0(m + 1)
+    double precision, intent(out) :: r(m + 1), y(m + 1, m + 1)
+    integer, intent(out) :: runs(n + 1), status
+
+    if (m < 0 .or. m > ma) then
+        r = 0.0d0
+        y = 0.0d0
+        runs = 0
+        status = 1
+        return
+    end if
+    call prony_pass(n, z0, dx, d, v, m, equilibrium_modulus, moduli(1:m), &
+                    relaxation_times(1:m), viscosity, x0, r, y, runs, status)
+end subroutine prony_pass_map

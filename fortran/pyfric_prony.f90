@@ -89,7 +89,7 @@ module pyfric_prony
     implicit none
     private
 
-    public :: prony_steady_grid, prony_steady_profile
+    public :: prony_steady_grid, prony_steady_profile, prony_free_step, prony_pass
 
     ! Free steps covered by one search table (a free run longer than this
     ! is materialised every NTAB sites and searched on).
@@ -100,9 +100,6 @@ module pyfric_prony
     integer, parameter :: MAX_PASSES = 60
     ! Converged when the Newton correction is below this times g_max.
     real(dp), parameter :: STEADY_TOL = 1.0e-12_dp
-    ! Taylor degree of phi1 on a matrix scaled to infinity norm <= 1/2:
-    ! 0.5**17/18! < 1e-21.
-    integer, parameter :: TAYLOR_DEGREE = 17
 
     interface
         !> C99 expm1: Fortran has no intrinsic for exp(x) - 1.
@@ -166,98 +163,244 @@ contains
         end if
     end function ramp_weight
 
-    !> Row-sum (infinity) norm.
-    pure real(dp) function norm_inf(n, a)
-        integer, intent(in) :: n
-        real(dp), intent(in) :: a(n, n)
-        integer :: i
+    !> The divided difference (exp(-a) - exp(-b))/(b - a) for a, b >= 0,
+    !> given d = b - a exactly (the integral of exp(-a(1-s) - b s) over
+    !> [0, 1]); evaluated from the smaller exponent, without cancellation.
+    elemental real(dp) function exp_divided(a, b, d) result(phi)
+        real(dp), intent(in) :: a, b, d
 
-        norm_inf = 0.0_dp
-        do i = 1, n
-            norm_inf = max(norm_inf, sum(abs(a(i, :))))
-        end do
-    end function norm_inf
+        if (.not. abs(d) > 0.0_dp) then
+            phi = exp(-a)
+        else if (d > 0.0_dp) then
+            phi = exp(-a) * (-expm1(-d)) / d
+        else
+            phi = exp(-b) * (-expm1(d)) / (-d)
+        end if
+    end function exp_divided
 
-    !> E = exp(z) and F = phi1(z) = (exp(z) - I)/z for an essentially
-    !> nonnegative z (the generator of the free step times dt), by scaling
-    !> and squaring: Taylor at z/2**s with norm <= 1/2, then s doublings
-    !> E(2z) = E(z)**2, F(2z) = (E(z) F(z) + F(z))/2.  Every doubling
-    !> multiplies matrices whose entries are nonnegative to rounding, so
-    !> there is no cancellation: F is accurate entry by entry in absolute
-    !> terms (its entries lie in [0, 1]) however stiff z is.
-    pure subroutine exp_phi1(n, z, e, f)
-        integer, intent(in) :: n
-        real(dp), intent(in) :: z(n, n)
-        real(dp), intent(out) :: e(n, n), f(n, n)
-        real(dp) :: zs(n, n), eye(n, n)
-        integer :: s, j, i
+    !> One root of the secular function of the free step (see
+    !> free_increment) in the interval (left, right) of the sorted rates
+    !> xs, where it changes sign once, from + at left to - at right.  The
+    !> root is returned relative to the nearer end, lambda = xs(kb) + sgn
+    !> delta (kb = 0 means 0), so that its distance to that pole keeps full
+    !> relative accuracy however close it is.  Bisection, geometric while
+    !> the bracket spans more than a factor 4 (so a root 1e-200 from a pole
+    !> costs 10 steps, not 660).
+    pure subroutine secular_root(m, xs, c, g0, dashpot, kl, kr, right, kb, sgn, delta)
+        integer, intent(in) :: m, kl, kr
+        real(dp), intent(in) :: xs(m), c(m), g0, right
+        logical, intent(in) :: dashpot
+        integer, intent(out) :: kb
+        real(dp), intent(out) :: sgn, delta
+        real(dp) :: left, half, lo, hi, mid, f
+        integer :: it
 
-        eye = 0.0_dp
-        do i = 1, n
-            eye(i, i) = 1.0_dp
+        left = 0.0_dp
+        if (kl > 0) left = xs(kl)
+        half = 0.5_dp * (right - left)
+        kb = kl
+        sgn = 1.0_dp
+        lo = 0.0_dp
+        hi = half
+        if (kl == 0) then
+            ! 0 is not a pole: the function is finite there, and only a
+            ! liquid (G_inf = 0) has its root at 0 itself.
+            if (.not. secular(0, 1.0_dp, 0.0_dp) > 0.0_dp) then
+                delta = 0.0_dp
+                return
+            end if
+        end if
+        f = secular(kl, 1.0_dp, half)
+        if (.not. f < 0.0_dp) then
+            ! The root lies in the right half: measured from the right
+            ! pole, or from the left end when there is none (the root
+            ! above the largest rate, with the dashpot).
+            if (kr > 0) then
+                kb = kr
+                sgn = -1.0_dp
+            else
+                lo = half
+                hi = right - left
+            end if
+        end if
+        do it = 1, 400
+            if (lo > 0.0_dp .and. hi > 4.0_dp * lo) then
+                mid = sqrt(lo) * sqrt(hi)
+            else if (.not. lo > 0.0_dp .and. hi > 1.0e-280_dp) then
+                mid = hi * 1.0e-20_dp
+            else
+                mid = 0.5_dp * (lo + hi)
+            end if
+            if (.not. (mid > lo .and. mid < hi)) exit
+            ! Away from its base the function is + from the left end, -
+            ! from the right pole, until the root.
+            f = sgn * secular(kb, sgn, mid)
+            if (f > 0.0_dp) then
+                lo = mid
+            else
+                hi = mid
+            end if
         end do
-        s = 0
-        if (norm_inf(n, z) > 0.5_dp) s = exponent(norm_inf(n, z)) + 1
-        zs = scale(z, -s)
-        f = eye
-        do j = TAYLOR_DEGREE + 1, 2, -1
-            f = eye + matmul(zs, f) / real(j, dp)
-        end do
-        e = eye + matmul(zs, f)
-        do j = 1, s
-            f = 0.5_dp * (matmul(e, f) + f)
-            e = matmul(e, e)
-        end do
-    end subroutine exp_phi1
+        delta = 0.5_dp * (lo + hi)
 
-    !> X = E - I for the free step over dt, accurate row by row relative to
-    !> the row's own rate |Z(i,i)| (docs/model.md section 8, free step).
-    !> State order (w, u_1..u_m), indices 0..m.  Rows slower than one step
-    !> (|Z(i,i)| <= 1) are Z(i,:) F, rows faster are E(i,:) - e_i: either
-    !> has an error of a few ulps of min(1, |Z(i,i)|).
+    contains
+
+        !> The secular function at lambda = xs(k0) + s0 d (k0 = 0: lambda = d).
+        pure real(dp) function secular(k0, s0, d) result(val)
+            integer, intent(in) :: k0
+            real(dp), intent(in) :: s0, d
+            real(dp) :: base, lam, dk
+            integer :: k
+
+            base = 0.0_dp
+            if (k0 > 0) base = xs(k0)
+            lam = base + s0 * d
+            if (dashpot) then
+                val = g0 - lam
+            else
+                val = 1.0_dp
+            end if
+            do k = 1, m
+                if (k == k0) then
+                    dk = -s0 * d
+                else
+                    dk = (xs(k) - base) - s0 * d
+                end if
+                val = val - c(k) * xs(k) / dk
+            end do
+        end function secular
+
+    end subroutine secular_root
+
+    !> X = E - I for the free step over dt (docs/model.md section 8, free
+    !> step), exact: E is the exponential of the linear system, written as
+    !> a sum over its modes.  State order (w, u_1..u_m), indices 0..m;
+    !> x_k = dt/tau_k.
+    !>   Without the dashpot, w = b.u (b_k = G_k/G_tot) and u' = x (b.u - u):
+    !>   the modes' rates lambda_l are the roots of the secular equation
+    !>   1 - sum_k b_k x_k/(x_k - lambda) = 0, one between consecutive x_k,
+    !>   and (Laplace transform, residues)
+    !>     E_ij = delta_ij exp(-x_i)
+    !>            + x_i b_j sum_l phi(x_i, lambda_l) / ((x_j - lambda_l) D_l),
+    !>   D_l = sum_k b_k x_k/(x_k - lambda_l)^2, phi the divided difference
+    !>   of exp(-t) (exp_divided).
+    !>   With the dashpot (g0 = G_tot dt/eta_p, beta_k = G_k dt/eta_p) the
+    !>   secular function is g0 - lambda - sum beta_k x_k/(x_k - lambda),
+    !>   m + 1 roots, D_l = 1 + sum beta_k x_k/(x_k - lambda_l)^2, and
+    !>     E_ww = sum_l exp(-lambda_l)/D_l,
+    !>     E_wj = beta_j sum_l exp(-lambda_l)/((x_j - lambda_l) D_l),
+    !>     E_iw = x_i sum_l phi(x_i, lambda_l)/D_l,
+    !>     E_ij = delta_ij exp(-x_i) + x_i beta_j sum_l phi(x_i, lambda_l)
+    !>            / ((x_j - lambda_l) D_l).
+    !> Why modes and not scaling and squaring: the rates of a fitted master
+    !> curve span 20 decades and more, and s squarings of a matrix of norm
+    !> 2**s amplify rounding 2**s times (measured: 2e-9 for ten arms over 9
+    !> decades, errors of order 1 over 26); here every term is computed to
+    !> relative accuracy (the distances x_k - lambda_l from the roots'
+    !> representation, see secular_root) and the result is accurate to a
+    !> few ulps of 1 (checked against 120-digit arithmetic on the bundled
+    !> rubber).  The increments are formed directly, row i carrying its
+    !> factor x_i (or g0), and the residue sums sum_l 1/D_l = 1 and
+    !> sum_l 1/((x_j - lambda_l) D_l) = 0 turn E_ww - 1 and E_wj into
+    !> sums of expm1(-lambda_l): every row is accurate relative to its own
+    !> rate, which the fixed point of slow arms needs.  Arms must have
+    !> distinct rates (pyfric.prony_contact merges equal ones).
     pure subroutine free_increment(m, ginf, gk, rate, eta_p, dt, x1)
         integer, intent(in) :: m
         real(dp), intent(in) :: ginf, gk(m), rate(m), eta_p, dt
         real(dp), intent(out) :: x1(0:m, 0:m)
-        real(dp) :: z(0:m, 0:m), e(0:m, 0:m), f(0:m, 0:m), b(m), gtot
-        integer :: i, k, lo
+        real(dp) :: xs(m), c(m), g0, hi, sgn(m + 1), delta(m + 1), dlt(m, m + 1)
+        real(dp) :: lam(m + 1), dd(m + 1), base, s
+        integer :: perm(m), kb(m + 1), nr, l, k, i, j, ii, jj
+        logical :: dashpot
 
-        gtot = ginf + sum(gk)
-        z = 0.0_dp
-        if (eta_p > 0.0_dp) then
-            ! eta_p dw/dt = -G_tot w + sum G_k u_k ; du_k/dt = (w - u_k)/tau_k
-            lo = 0
-            z(0, 0) = -gtot * dt / eta_p
-            z(0, 1:m) = gk * dt / eta_p
-            do k = 1, m
-                z(k, 0) = rate(k)
-                z(k, k) = -rate(k)
-            end do
-        else
-            ! w = b.u algebraic: du_k/dt = (b.u - u_k)/tau_k on u alone.
-            lo = 1
-            b = gk / gtot
-            do k = 1, m
-                z(k, 1:m) = rate(k) * b
-                z(k, k) = z(k, k) - rate(k)
-            end do
-        end if
         x1 = 0.0_dp
-        if (m >= lo) then
-            call exp_phi1(m - lo + 1, z(lo:m, lo:m), e(lo:m, lo:m), f(lo:m, lo:m))
-            do i = lo, m
-                if (abs(z(i, i)) <= 1.0_dp) then
-                    x1(i, lo:m) = matmul(z(i, lo:m), f(lo:m, lo:m))
+        lam = 0.0_dp
+        dd = 1.0_dp
+        dlt = 1.0_dp
+        dashpot = eta_p > 0.0_dp
+        if (m == 0) then
+            x1(0, 0) = -1.0_dp
+            if (dashpot) x1(0, 0) = expm1(-ginf * dt / eta_p)
+            return
+        end if
+        ! Arms in increasing rate.
+        perm = [(k, k = 1, m)]
+        do i = 2, m
+            j = i
+            do while (j > 1)
+                if (rate(perm(j - 1)) <= rate(perm(j))) exit
+                k = perm(j)
+                perm(j) = perm(j - 1)
+                perm(j - 1) = k
+                j = j - 1
+            end do
+        end do
+        xs = rate(perm)
+        if (dashpot) then
+            g0 = (ginf + sum(gk)) * dt / eta_p
+            c = gk(perm) * dt / eta_p
+            nr = m + 1
+        else
+            g0 = 0.0_dp
+            c = gk(perm) / (ginf + sum(gk))
+            nr = m
+        end if
+        ! The roots, one per interval (x_{l-1}, x_l), x_0 = 0; with the
+        ! dashpot one more above x_m (below twice the largest row sum).
+        hi = 2.0_dp * max(xs(m), g0 + sum(c)) + 1.0_dp
+        do l = 1, nr
+            if (l <= m) then
+                call secular_root(m, xs, c, g0, dashpot, l - 1, l, xs(l), kb(l), &
+                                  sgn(l), delta(l))
+            else
+                call secular_root(m, xs, c, g0, dashpot, m, 0, hi, kb(l), sgn(l), delta(l))
+            end if
+            base = 0.0_dp
+            if (kb(l) > 0) base = xs(kb(l))
+            lam(l) = base + sgn(l) * delta(l)
+            ! distances x_k - lambda_l from the root's representation
+            do k = 1, m
+                if (k == kb(l)) then
+                    dlt(k, l) = -sgn(l) * delta(l)
                 else
-                    x1(i, lo:m) = e(i, lo:m)
-                    x1(i, i) = x1(i, i) - 1.0_dp
+                    dlt(k, l) = (xs(k) - base) - sgn(l) * delta(l)
                 end if
             end do
-        end if
-        if (eta_p <= 0.0_dp) then
+            dd(l) = sum(c * xs / dlt(:, l)**2)
+            if (dashpot) dd(l) = dd(l) + 1.0_dp
+        end do
+        ! The increments, in sorted order, then put back in the arms' order.
+        do ii = 1, m
+            i = perm(ii)
+            do jj = 1, m
+                j = perm(jj)
+                s = 0.0_dp
+                do l = 1, nr
+                    s = s + exp_divided(min(xs(ii), lam(l)), max(xs(ii), lam(l)), &
+                                        abs(dlt(ii, l))) / (dlt(jj, l) * dd(l))
+                end do
+                x1(i, j) = xs(ii) * c(jj) * s
+            end do
+            x1(i, i) = x1(i, i) + expm1(-xs(ii))
+        end do
+        if (dashpot) then
+            x1(0, 0) = sum(expm1(-lam(1:nr)) / dd(1:nr))
+            do jj = 1, m
+                x1(0, perm(jj)) = c(jj) * sum(expm1(-lam(1:nr)) / (dlt(jj, 1:nr) * dd(1:nr)))
+            end do
+            do ii = 1, m
+                s = 0.0_dp
+                do l = 1, nr
+                    s = s + exp_divided(min(xs(ii), lam(l)), max(xs(ii), lam(l)), &
+                                        abs(dlt(ii, l))) / dd(l)
+                end do
+                x1(perm(ii), 0) = xs(ii) * s
+            end do
+        else
             ! w after the step: b.(E u); the old w does not enter.
             x1(0, 0) = -1.0_dp
-            if (m > 0) x1(0, 1:m) = matmul(b, x1(1:m, 1:m)) + b
+            x1(0, 1:m) = matmul(gk / (ginf + sum(gk)), x1(1:m, 1:m)) + gk / (ginf + sum(gk))
         end if
     end subroutine free_increment
 
@@ -573,7 +716,8 @@ contains
     !> undeformed material.  With record (nd = 1), w, f per 4 dx and the
     !> contact flag of every visited site of the last pass.
     subroutine solve_speed(tb, n, zs, ss, periodic, nd, d, ps_out, pxs_out, nc_out, &
-                           s2_out, passes, record, wrec, frec, crec)
+                           s2_out, passes, record, wrec, frec, crec, probe_x0, probe_r, &
+                           probe_y, probe_runs)
         type(speed_tables), intent(in) :: tb
         integer, intent(in) :: n, nd
         real(dp), intent(in) :: zs(n), ss(n), d(nd)
@@ -582,6 +726,11 @@ contains
         integer, intent(out) :: passes(nd)
         real(dp), intent(inout) :: wrec(:), frec(:)
         integer, intent(inout) :: crec(:)
+        ! Probe (tests only, nd = 1): one periodic pass from probe_x0;
+        ! returns its residual x_N - x_0, P - I of its runs, and the runs.
+        real(dp), intent(in), optional :: probe_x0(0:tb%m)
+        real(dp), intent(out), optional :: probe_r(0:tb%m), probe_y(0:tb%m, 0:tb%m)
+        integer, intent(out), optional :: probe_runs(n + 1)
         ! Newton state of every lane: starting state, factors of P - I and
         ! the runs they belong to.
         real(dp) :: x0(0:tb%m, nd), jac(0:tb%m, 0:tb%m, nd), rowscale(0:tb%m, nd)
@@ -694,6 +843,7 @@ contains
                 x0(0, l) = gmax(l)
                 x0(1:m, l) = sum(max(d(l) - zs, 0.0_dp)) / n
             end if
+            if (present(probe_x0)) x0(:, l) = probe_x0
             nrun_y(l) = -1
             call start_pass(b)
         end subroutine load_next
@@ -755,6 +905,16 @@ contains
             call add_run(nrun(b), runs(:, b), crun(b))
             crun(b) = 0
             passes(l) = passes(l) + 1
+            if (present(probe_x0)) then
+                probe_r(0) = rw(b)
+                probe_r(1:m) = ru(b, 1:m)
+                call pass_jacobian(tb, nrun(b), runs(1:nrun(b), b), probe_y)
+                probe_runs = 0
+                probe_runs(1) = nrun(b)
+                probe_runs(2:nrun(b) + 1) = runs(1:nrun(b), b)
+                call load_next(b)
+                return
+            end if
             if (periodic .and. gmax(l) > 0.0_dp) then
                 nr = nrun(b)
                 same = nr == nrun_y(l)
@@ -917,5 +1077,48 @@ contains
         f(order) = 4.0_dp * dx * fs
         contact(order) = cs
     end subroutine prony_steady_profile
+
+    !> E - I of the free step over dt (the computation behind
+    !> pyfric._kernels.prony_free_increment, for tests): state (w, u_1..u_m).
+    pure subroutine prony_free_step(m, ginf, gk, tau, eta_p, dt, x1, status)
+        integer, intent(in) :: m
+        real(dp), intent(in) :: ginf, gk(m), tau(m), eta_p, dt
+        real(dp), intent(out) :: x1(0:m, 0:m)
+        integer, intent(out) :: status
+
+        x1 = 0.0_dp
+        status = check_args(3, 1, m, 1.0_dp, ginf, gk, tau, eta_p, .false., 1, [0.0_dp])
+        if (status == 0 .and. .not. dt > 0.0_dp) status = 2
+        if (status /= 0) return
+        call free_increment(m, ginf, gk, dt / tau, eta_p, dt, x1)
+    end subroutine prony_free_step
+
+    !> One periodic pass of one lane from the state x0 (w, u): its residual
+    !> r = x_N - x_0 and P - I for its contact set (the computation behind
+    !> pyfric._kernels.prony_pass_map, for tests: for fixed runs the pass
+    !> is affine, so finite differences of r must equal P - I).  runs(1)
+    !> is the number of runs, runs(2:) their lengths (+ contact, - free).
+    subroutine prony_pass(n, z0, dx, d, v, m, ginf, gk, tau, eta_p, x0, r, y, runs, &
+                          status)
+        integer, intent(in) :: n, m
+        real(dp), intent(in) :: z0(n), dx, d, v, ginf, gk(m), tau(m), eta_p, x0(0:m)
+        real(dp), intent(out) :: r(0:m), y(0:m, 0:m)
+        integer, intent(out) :: runs(n + 1), status
+        type(speed_tables) :: tb
+        real(dp) :: zs(n), ss(n), slope(n), tot(4), wdum(1), fdum(1)
+        integer :: order(n), np(1), cdum(1)
+
+        r = 0.0_dp
+        y = 0.0_dp
+        runs = 0
+        status = check_args(n, 1, m, dx, ginf, gk, tau, eta_p, .true., 1, [v])
+        if (status /= 0) return
+        call visiting_order(n, z0, dx, .true., order, slope)
+        zs = z0(order)
+        ss = slope(order)
+        call build_tables(m, ginf, gk, tau, eta_p, v, dx, n, tb)
+        call solve_speed(tb, n, zs, ss, .true., 1, [d], tot(1:1), tot(2:2), tot(3:3), &
+                         tot(4:4), np, .false., wdum, fdum, cdum, x0, r, y, runs)
+    end subroutine prony_pass
 
 end module pyfric_prony
