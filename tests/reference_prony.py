@@ -1,0 +1,112 @@
+"""Slow pure-NumPy reference of the generalized Maxwell (Prony) chain.
+
+Written from docs/model.md section 8 (with the chain conventions of
+section 3), independently of fortran/pyfric_prony.f90: every step is the
+exact solution of a linear ODE computed by scipy.linalg.expm, including the
+contact step, whose "w linear over the step" is integrated as the
+augmented system (u, w, dw/dt) rather than through a closed form.  The
+periodic steady state is found the slow, obvious way: passes repeated
+from undeformed material until the state at the end of a pass equals the
+state at its start.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.linalg import expm
+
+
+class PronySteps:
+    """The exact free and contact steps of one material at one speed v > 0.
+
+    State x = (w, u_1..u_M): compression and arm variables (m).
+    """
+
+    def __init__(self, dx, v, g_inf, g_k, tau, eta_p):
+        self.g_inf = float(g_inf)
+        self.g_k = np.asarray(g_k, dtype=float)
+        self.tau = np.asarray(tau, dtype=float)
+        self.eta_p = float(eta_p)
+        self.dt = dx / v
+        self.m = m = self.g_k.size
+        g_tot = self.g_inf + self.g_k.sum()
+        if self.eta_p > 0:
+            # eta_p dw/dt = -(G_inf w + sum G_k (w - u_k)); tau_k du_k/dt = w - u_k
+            b = np.zeros((m + 1, m + 1))
+            b[0, 0] = -g_tot / self.eta_p
+            b[0, 1:] = self.g_k / self.eta_p
+            b[1:, 0] = 1.0 / self.tau
+            b[1:, 1:] = -np.diag(1.0 / self.tau)
+            self.free_matrix = expm(b * self.dt)
+        else:
+            # w = sum G_k u_k / G_tot at every instant; u obeys a closed system
+            self.weights = self.g_k / g_tot
+            a = (np.outer(np.ones(m), self.weights) - np.eye(m)) / self.tau[:, None]
+            self.free_matrix = expm(a * self.dt) if m else np.zeros((0, 0))
+        # contact: y = (u_1..u_M, w, s) with du/dt = (w - u)/tau, dw/dt = s, ds/dt = 0
+        c = np.zeros((m + 2, m + 2))
+        c[:m, :m] = -np.diag(1.0 / self.tau)
+        c[:m, m] = 1.0 / self.tau
+        c[m, m + 1] = 1.0
+        self.contact_matrix = expm(c * self.dt)
+
+    def free(self, x):
+        if self.eta_p > 0:
+            return self.free_matrix @ x
+        u = self.free_matrix @ x[1:]
+        return np.concatenate([[self.weights @ u if self.m else 0.0], u])
+
+    def contact(self, x, g):
+        """New state and force per 4 dx (Pa m), clipped at 0 (no adhesion)."""
+        w_old = x[0]
+        y = np.concatenate([x[1:], [w_old, (g - w_old) / self.dt]])
+        u = (self.contact_matrix @ y)[: self.m]
+        force = (self.g_inf * g + np.sum(self.g_k * (g - u))
+                 + self.eta_p * (g - w_old) / self.dt)
+        return np.concatenate([[g], u]), max(force, 0.0)
+
+
+def prony_chain(z0, dx, d, v, g_inf, g_k, tau, eta_p=0.0, *, periodic=True, start=0,
+                tol=1e-14, max_passes=20_000):
+    """Steady state of the Prony chain by repeated passes (or one, single asperity).
+
+    Periodic: sites visited start-1, start-2, ... with wrap-around, from
+    undeformed material, until a whole pass changes no component of the
+    state by more than tol * max(g) (RuntimeError after max_passes).
+    Single asperity: one pass n-1, ..., 0 from undeformed material.
+    Returns the totals of the last pass (fn, fxs as in docs/model.md section 3,
+    in N), nc, s2, per-site w, f (N), contact, and the number of passes.
+    """
+    z0 = np.asarray(z0, dtype=float)
+    n = z0.size
+    steps = PronySteps(dx, v, g_inf, g_k, tau, eta_p)
+    slope = (np.roll(z0, -1) - z0) / dx
+    if not periodic:
+        slope[-1] = slope[-2]
+        start = n
+    g = d - z0
+    scale = max(g.max(), 1e-300)
+    x = np.zeros(steps.m + 1)
+    w = np.zeros(n)
+    f = np.zeros(n)
+    contact = np.zeros(n, dtype=bool)
+    for passes in range(1, max_passes + 1):
+        x_start = x.copy()
+        for step in range(n):
+            i = (start - 1 - step) % n
+            xf = steps.free(x)
+            if g[i] > xf[0]:
+                x, fi = steps.contact(x, g[i])
+                contact[i] = True
+            else:
+                x, fi = xf, 0.0
+                contact[i] = False
+            w[i] = x[0]
+            f[i] = 4.0 * dx * fi
+        if not periodic or np.max(np.abs(x - x_start)) <= tol * scale:
+            break
+    else:
+        raise RuntimeError(f"reference did not become periodic in {max_passes} passes")
+    return dict(fn=f.sum(), fxs=np.sum(f * slope), nc=int(contact.sum()),
+                s2=float(np.sum(slope[contact] ** 2)), w=w, f=f, contact=contact,
+                passes=passes)
