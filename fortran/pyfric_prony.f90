@@ -46,10 +46,12 @@
 !> fitted master curve spanning 20 decades): the fixed point of such an arm
 !> is set by increments of relative size dt/tau_k per step, which would be
 !> lost if P - I were formed from P.  Everything is therefore carried in
-!> increment form: the tables hold E^n - I, computed row by row to
-!> relative accuracy through phi1(B dt) = (E - I)/(B dt); the pass
-!> accumulates the residual x_N - x_0 from the per-step increments; P - I
-!> is propagated as such.  The Newton system is equilibrated by rows.
+!> increment form: the tables hold E^n - I, each row accurate relative to
+!> its own rate (free_increment: the exact exponential as a sum over the
+!> system's modes, not scaling and squaring, whose error grows with the
+!> 20-30 decades of rates of a fitted master curve); the pass accumulates
+!> the residual x_N - x_0 from the per-step increments; P - I is
+!> propagated as such.  The Newton system is equilibrated by rows.
 !>
 !> Cost and layout.  Lanes are the (d, v) cases.  Every table depends on
 !> the speed only: built once per velocity and shared by its indentations.

@@ -46,15 +46,17 @@ def _check(material, heating, periodic):
         raise ValueError("material.equilibrium_modulus must be > 0 on a periodic profile: a "
                          "liquid (G_inf = 0) keeps a permanent set and has no unique periodic "
                          "steady state (periodic=False works)")
-    # Arms of zero modulus carry no force and do not feed back on w: the
-    # kernel skips them (the steady state is exactly the same).
+    # Arms of zero modulus carry no force and do not feed back on w, and
+    # arms of equal relaxation time are one arm of their summed modulus:
+    # the kernel gets distinct arms only (its free step needs distinct
+    # rates), and the steady state is the same.
     keep = material.moduli_array > 0
-    if np.count_nonzero(keep) > MAX_ARMS:
-        raise ValueError(f"material must have at most {MAX_ARMS} arms of non-zero modulus, "
-                         f"has {np.count_nonzero(keep)}")
-    g_k = material.moduli_array[keep]
-    tau = material.relaxation_times_array[keep]
+    tau, which = np.unique(material.relaxation_times_array[keep], return_inverse=True)
+    g_k = np.bincount(which, weights=material.moduli_array[keep], minlength=tau.size)
     m = g_k.size
+    if m > MAX_ARMS:
+        raise ValueError(f"material must have at most {MAX_ARMS} arms of non-zero modulus "
+                         f"and distinct relaxation time, has {m}")
     # f2py cannot pass empty arrays: pad to length 1, m says how many count.
     pad = max(m, 1)
     return dict(ma=pad, m=m, equilibrium_modulus=material.equilibrium_modulus,

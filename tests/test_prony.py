@@ -251,12 +251,60 @@ def test_batch_independence(rough):
     assert np.array_equal(rev.normal_force[::-1, ::-1], full.normal_force)
 
 
-def test_zero_modulus_arms_change_nothing(short):
-    base = PronyMaterial(2e6, [4e6], [1e-4])
-    padded = PronyMaterial(2e6, [0.0, 4e6, 0.0], [1e-7, 1e-4, 1e3])
+def test_zero_and_repeated_arms_change_nothing(short):
+    base = PronyMaterial(2e6, [4e6, 1e6], [1e-4, 1e-2])
+    padded = PronyMaterial(2e6, [0.0, 1e6, 0.0, 3e6, 1e6], [1e-7, 1e-4, 1e3, 1e-4, 1e-2])
     a = contact.steady_state(short, DX, [0.1 * H, H], [1e-3, 0.1], base)
     b = contact.steady_state(short, DX, [0.1 * H, H], [1e-3, 0.1], padded)
     assert np.array_equal(a.normal_force, b.normal_force)
+    assert np.array_equal(a.tangential_force, b.tangential_force)
+
+
+@pytest.mark.parametrize("eta", [0.0, 2e3])
+def test_free_step_is_the_matrix_exponential(eta):
+    """The free step's E - I against scipy's expm of the free system where
+    expm is accurate (rates over 3 decades and a norm below 20: scaling and
+    squaring loses about 2**s ulps), and, where it is not (26
+    decades, the fitted rubber), against the semigroup law E(2 dt) = E(dt)^2
+    and E >= 0 with rows summing to at most 1 (docs/model.md section 8)."""
+    from scipy.linalg import expm
+    from pyfric._kernels import prony_free_increment
+
+    def increment(mat, dt):
+        args = prony_contact._check(mat, None, False)
+        x1, status = prony_free_increment(dt=dt, **args)
+        assert status == 0
+        return x1
+
+    mat = PronyMaterial(1e6, [3e6, 2e6, 5e5], [1e-3, 1e-2, 1.0], viscosity=eta)
+    dt = 4e-3
+    g_tot = mat.instantaneous_modulus
+    g_k, tau = mat.moduli_array, mat.relaxation_times_array
+    if eta > 0:      # eta dw/dt = -G_tot w + sum G_k u_k ; tau_k du_k/dt = w - u_k
+        gen = np.zeros((4, 4))
+        gen[0, 0], gen[0, 1:] = -g_tot / eta, g_k / eta
+        gen[1:, 0], gen[1:, 1:] = 1 / tau, -np.diag(1 / tau)
+        expected = expm(gen * dt) - np.eye(4)
+    else:            # w = sum G_k u_k / G_tot at every instant
+        b = g_k / g_tot
+        e_u = expm((np.outer(np.ones(3), b) - np.eye(3)) / tau[:, None] * dt)
+        expected = np.zeros((4, 4))
+        expected[0, 0], expected[0, 1:] = -1.0, b @ e_u
+        expected[1:, 1:] = e_u - np.eye(3)
+    np.testing.assert_allclose(increment(mat, dt), expected, rtol=1e-12, atol=1e-14)
+
+    f, e_stor, e_loss = datasets.dma_master_curve()
+    rubber = PronyMaterial.fit(f, e_stor, e_loss, modulus="young")
+    rubber = PronyMaterial(rubber.equilibrium_modulus, rubber.moduli, rubber.relaxation_times,
+                           viscosity=eta)
+    for dt in (2e-7, 2e-2):
+        x1, x2 = increment(rubber, dt), increment(rubber, 2 * dt)
+        e1 = np.eye(x1.shape[0]) + x1
+        if eta == 0:
+            e1[:, 0] = 0.0           # w is algebraic: its old value never enters
+        np.testing.assert_allclose(x2, x1 + x1 + x1 @ x1 if eta else e1 @ e1 - np.eye(x1.shape[0]),
+                                   rtol=0, atol=1e-13)
+        assert np.all(e1 >= -1e-14) and np.all(e1.sum(axis=1) <= 1 + 1e-13)
 
 
 def test_callers_floating_point_mode_is_kept(short):
