@@ -527,7 +527,7 @@ def test_fit_bad_input(kwargs, name):
         (dict(heating="carried"), "heating"),
         (dict(heating="none"), "heating"),
         (dict(material=PronyMaterial(0.0, [1e6], [1e-3])), "equilibrium_modulus"),
-        (dict(material=PronyMaterial(1e6, np.ones(200), np.ones(200))), "at most 128 arms"),
+        (dict(material=PronyMaterial(1e6, np.ones(200), np.logspace(-6, 2, 200))), "at most 128 arms"),
         (dict(profile=np.array([0.0, np.nan, 1.0])), "profile"),
         (dict(dx=0.0), "dx"),
         (dict(velocity=-1.0), "velocity"),
