@@ -16,8 +16,9 @@ module pyfric_prony_lanes
 
     public :: LANES, MAX_ARMS, block_contact_step
 
-    ! Slots of a block: two AVX-512 registers per quantity (measured on the
-    ! benchmark grid: 8 slots 1.3x and 32 slots 1.15x slower than 16).
+    ! Slots of a block: two AVX-512 registers per quantity (measured with
+    ! this step in a stand-alone loop, 10 arms: 8 slots 1.5x and 32 slots
+    ! 1.16x slower per lane than 16).
     integer, parameter :: LANES = 16
     ! Most arms a material may have: the slot arrays of a block have this
     ! size at compile time, so the compiler knows that they do not overlap.

@@ -43,6 +43,15 @@ def _result(value, like):
     return float(value) if np.ndim(like) == 0 else value
 
 
+def _arms(name, value, *, low_open):
+    """One value per arm: a 1-D float array (a scalar is one arm), >= 0 or > 0."""
+    try:
+        arr = np.atleast_1d(np.array(value, dtype=float))
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a 1-D array of real numbers, got {value!r}")
+    return _v.real_array(name, arr, ndim=1, low=0.0, low_open=low_open, min_size=0)
+
+
 @dataclass(frozen=True)
 class PronyFit:
     """How well :meth:`PronyMaterial.fit` reproduces the measured curve.
@@ -134,13 +143,8 @@ class PronyMaterial:
 
     def __post_init__(self):
         g_inf = _v.real("equilibrium_modulus", self.equilibrium_modulus, low=0.0)
-        g_k = _v.real_array("moduli", np.atleast_1d(np.asarray(self.moduli, dtype=float))
-                            if np.size(self.moduli) else np.zeros(0), ndim=1, low=0.0,
-                            min_size=0)
-        tau = _v.real_array("relaxation_times",
-                            np.atleast_1d(np.asarray(self.relaxation_times, dtype=float))
-                            if np.size(self.relaxation_times) else np.zeros(0),
-                            ndim=1, low=0.0, low_open=True, min_size=0)
+        g_k = _arms("moduli", self.moduli, low_open=False)
+        tau = _arms("relaxation_times", self.relaxation_times, low_open=True)
         if tau.size != g_k.size:
             raise ValueError(f"relaxation_times must have as many entries as moduli "
                              f"({g_k.size}), got {tau.size}")

@@ -486,6 +486,7 @@ def test_friction_of_the_fitted_real_material(rough):
         ((1e6, [-1.0], [1.0]), {}, "moduli"),
         ((1e6, [np.nan], [1.0]), {}, "moduli"),
         ((1e6, [[1.0]], [1.0]), {}, "moduli"),
+        ((1e6, ["stiff"], [1.0]), {}, "moduli"),
         ((1e6, [1.0], [0.0]), {}, "relaxation_times"),
         ((1e6, [1.0], [-1e-3]), {}, "relaxation_times"),
         ((1e6, [1.0], [np.nan]), {}, "relaxation_times"),
