@@ -19,6 +19,7 @@ from . import _validate as _v
 from ._kernels import chain_lanes as _chain_lanes
 from ._kernels import chain_profile as _chain_profile
 from .material import Material
+from .prony import PronyMaterial
 
 __all__ = [
     "MIN_STEP_OVER_RELAXATION",
@@ -280,7 +281,9 @@ def steady_state(
     velocity : float or array_like (nv,)
         v0 in m/s (>= 0); 0 is the elastic limit.  At most
         :func:`max_velocity` (dt/tau0 >= 1e-10).
-    material : Material
+    material : Material or PronyMaterial
+        A PronyMaterial (docs/model.md section 8) is solved by
+        :func:`pyfric.prony_contact.steady_state`.
     periodic : bool
         True: periodic profile, exact one-pass steady state.  False: a
         single asperity; undeformed material enters at the right end (the
@@ -302,6 +305,10 @@ def steady_state(
     --------
     steady_state_at_load : the same at given normal forces.
     """
+    if isinstance(material, PronyMaterial):  # docs/model.md section 8
+        from . import prony_contact
+        return prony_contact.steady_state(profile, dx, indentation, velocity, material,
+                                          periodic=periodic, heating=heating)
     z0, dx = _check_profile(profile, dx)
     material = _check_material(material)
     mode = _check_heating(heating, material)
@@ -399,6 +406,10 @@ def steady_profile(
     Arguments as :func:`steady_state`, with scalar ``indentation`` (any
     finite d in m; below min(z0) no site is in contact) and ``velocity``.
     """
+    if isinstance(material, PronyMaterial):  # docs/model.md section 8
+        from . import prony_contact
+        return prony_contact.steady_profile(profile, dx, indentation, velocity, material,
+                                            periodic=periodic, heating=heating)
     z0, dx = _check_profile(profile, dx)
     material = _check_material(material)
     mode = _check_heating(heating, material)
