@@ -65,8 +65,25 @@ py.install_sources(
     'cli.py',
     'info.py',
     'reproduction.py',
-    'sweeps.py',
     'thermal.py',
   ],
   subdir: 'pyfric',
+)
+
+# pyfric.sweeps: one module per concern (see its __init__ docstring).
+py.install_sources(
+  [
+    'sweeps/__init__.py',
+    'sweeps/_axes.py',
+    'sweeps/_checkpoint.py',
+    'sweeps/_chunk.py',
+    'sweeps/_cli.py',
+    'sweeps/_dataset.py',
+    'sweeps/_executors.py',
+    'sweeps/_spec.py',
+    'sweeps/_surfaces.py',
+    'sweeps/_sweep.py',
+    'sweeps/config.py',
+  ],
+  subdir: 'pyfric/sweeps',
 )

@@ -1,0 +1,68 @@
+"""``pyfric sweep CONFIG.toml --out FILE.nc``: a sweep from the command line."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from .. import _validate as _v
+from ._dataset import save
+from ._executors import connect_scheduler
+from ._sweep import sweep
+from .config import load_config
+
+__all__ = ["register"]
+
+
+def _run_cli(args) -> int:
+    out = Path(args.out)
+    kwargs = load_config(args.config)  # validates before anything is written
+    if args.workers is not None:
+        if args.scheduler is not None:
+            raise ValueError("give --workers or --scheduler, not both "
+                             "(the scheduler's workers run the chunks)")
+        kwargs["workers"] = _v.integer("--workers", args.workers, minimum=1)
+    if not out.parent.exists():
+        raise FileNotFoundError(f"output directory {out.parent} does not exist")
+    run = dict(checkpoint=args.checkpoint, progress=False if args.no_progress else None,
+               return_stats=True)
+    if args.scheduler is not None:
+        kwargs.pop("workers", None)
+        with connect_scheduler(args.scheduler) as client:
+            ds, stats = sweep(**kwargs, executor=client, **run)
+        where = f" on {args.scheduler}"
+    else:
+        ds, stats = sweep(**kwargs, **run)
+        where = ""
+    save(ds, out)
+    print(f"pyfric sweep: {stats.chunks} chunks ({stats.computed} computed{where}, "
+          f"{stats.from_checkpoint} from checkpoint) in {stats.wall_time:.1f} s; "
+          f"wrote {out}", file=sys.stderr)
+    return 0
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "sweep",
+        help="run a parameter sweep from a TOML file and save it as netCDF",
+        description=(
+            "Steady-state friction over Hurst exponent x indentation x velocity x "
+            "realization, as configured in CONFIG.toml (keys: hurst, dbar or "
+            "indentation, v_h or velocity, n, length, rms_height, realizations, "
+            "seed, heating, chunk_size, workers, [material]). Writes an "
+            "xarray/netCDF (h5netcdf) file with per-realization results, the "
+            "ensemble mean and standard error."
+        ),
+    )
+    p.add_argument("config", metavar="CONFIG.toml", help="sweep parameters (TOML)")
+    p.add_argument("--out", required=True, metavar="FILE.nc", help="netCDF file to write")
+    p.add_argument("--checkpoint", metavar="DIR",
+                   help="directory of finished chunks; rerun to resume a killed sweep")
+    p.add_argument("--workers", type=int, metavar="N",
+                   help="worker processes (default: $PYFRIC_SWEEP_WORKERS, else all cores)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run the chunks on a Dask distributed cluster, e.g. "
+                        "tcp://HOST:8786 (needs pyfric[dask]); same checkpoints, "
+                        "same numbers")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(run=_run_cli)

@@ -1,0 +1,138 @@
+"""Labelled results: the sweep's :class:`xarray.Dataset`, one steady state's, netCDF.
+
+The sweep's Dataset has the dimensions surface (``hurst``) x
+``realization`` x load x velocity; :func:`steady_state_dataset` labels a
+single :class:`pyfric.contact.SteadyState` with the same variable and
+coordinate names (without the surface and realization dimensions), so
+that one case and a sweep read alike.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import asdict
+
+import numpy as np
+
+from .._files import atomic_path
+from ._axes import DBAR_ATTRS, LOAD_AXES, VELOCITY_AXES, VH_ATTRS
+from ._spec import HEATED_OUTPUTS, OUTPUTS
+
+__all__ = ["assemble", "save", "steady_state_dataset", "material_attrs"]
+
+
+def material_attrs(material, rms_height=None) -> dict:
+    """Dataset attributes describing the material: ``material_<field>``, and
+    chi at the RMS height h (eq 65) when h is known."""
+    out = {}
+    for name, value in asdict(material).items():
+        out[f"material_{name}"] = list(value) if isinstance(value, tuple) else value
+    out["material_has_heating"] = int(material.has_heating)
+    if rms_height is not None:
+        out["chi"] = material.chi(rms_height)
+    return out
+
+
+def _mean_and_sem(a, axis):
+    # Variables that are NaN without contact are averaged over the
+    # realizations in contact; the others (forces, fraction) over all.
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN slices
+        mean = np.nanmean(a, axis=axis)
+        k = np.isfinite(a).sum(axis=axis)
+        sem = np.nanstd(a, axis=axis, ddof=1) / np.sqrt(np.maximum(k, 1))
+    return mean, np.where(k > 1, sem, np.nan)
+
+
+def assemble(spec, full: dict):
+    """The sweep's Dataset from the per-realization arrays ``full[name]``."""
+    import xarray as xr
+
+    from .. import __version__
+
+    surface, load, velocity = spec.surface, spec.load, spec.velocity
+    coords = dict(surface.coords())
+    coords["realization"] = ("realization", np.arange(spec.realizations, dtype=np.int64),
+                             {"long_name": "realization index (child of the root SeedSequence)"})
+    for kind, values in ((load, spec.load_values), (velocity, spec.velocity_values)):
+        coords[kind.dim] = kind.coordinate(values)
+        coords.update(kind.companions(values, spec))
+
+    grid = (surface.dim, load.dim, velocity.dim)
+    dims = (surface.dim, "realization", load.dim, velocity.dim)
+    data = {}
+    for name, (_, units, long_name) in spec.outputs.items():
+        a = full[name]
+        mean, sem = _mean_and_sem(a, axis=1)
+        data[name] = (dims, a, {"units": units, "long_name": long_name})
+        data[f"{name}_mean"] = (grid, mean, {"units": units,
+                                             "long_name": f"ensemble mean of {name}"})
+        data[f"{name}_sem"] = (grid, sem, {"units": units, "long_name":
+                                           f"standard error of the ensemble mean of {name}"})
+    count = (full["contact_fraction"] > 0).sum(axis=1)
+    data["n_contact"] = (grid, count.astype(np.int64),
+                         {"units": "1", "long_name": "realizations in contact"})
+
+    attrs = {
+        "title": "pyfric parameter sweep: steady sliding of a Kelvin chain on self-affine profiles",
+        "pyfric_version": __version__,
+        **surface.attrs(),
+        "realizations": spec.realizations,
+        "seed": spec.seed if spec.seed < 2**63 else str(spec.seed),
+        "heating": spec.heating,
+        "indentation_axis": load.dim,
+        "velocity_axis": velocity.dim,
+        **material_attrs(spec.material, surface.rms_height),
+        "sweep_hash": spec.digest(),
+        "chain_model": "docs/model.md section 3 (exact one-pass periodic steady state)",
+    }
+    return xr.Dataset(data_vars=data, coords=coords, attrs=attrs)
+
+
+def save(ds, path) -> None:
+    """Write a sweep's Dataset as netCDF-4 (h5netcdf), atomically.
+
+    Load it back with ``xarray.open_dataset(path, engine="h5netcdf")``.
+    """
+    with atomic_path(path) as tmp:
+        ds.to_netcdf(tmp, engine="h5netcdf")
+
+
+def steady_state_dataset(state, *, rms_height=None, rms_slope=None, material=None):
+    """A :class:`~pyfric.contact.SteadyState` labelled like a sweep on SI axes.
+
+    See :meth:`pyfric.contact.SteadyState.to_dataset`.
+    """
+    import xarray as xr
+
+    from .. import __version__
+    from .._validate import real
+
+    d_kind, v_kind = LOAD_AXES["indentation"], VELOCITY_AXES["velocity"]
+    d = np.asarray(state.indentation, dtype=np.float64)
+    v0 = np.asarray(state.velocity, dtype=np.float64)
+    coords = {d_kind.dim: d_kind.coordinate(d), v_kind.dim: v_kind.coordinate(v0)}
+    attrs = {"title": "pyfric steady state: steady sliding of a Kelvin chain on one profile",
+             "pyfric_version": __version__, "n": state.n_sites, "dx": state.dx,
+             "heating": state.heating}
+    h = gradz = None
+    if rms_height is not None:
+        h = real("rms_height", rms_height, low=0.0, low_open=True)
+        coords["dbar"] = (d_kind.dim, d / h, dict(DBAR_ATTRS))
+        attrs.update(rms_height=h, rms_height_units="m")
+    if rms_slope is not None:
+        gradz = real("rms_slope", rms_slope, low=0.0, low_open=True)
+        attrs["gradz"] = gradz
+    if material is not None:
+        from ..contact import _check_material
+
+        material = _check_material(material)
+        attrs.update(material_attrs(material, h))
+        if h is not None and gradz is not None:
+            coords["v_h"] = (v_kind.dim, material.dimensionless_velocity(v0, h, gradz),
+                             dict(VH_ATTRS))
+    outputs = {**OUTPUTS, **(HEATED_OUTPUTS if state.heating != "none" else {})}
+    data = {name: ((d_kind.dim, v_kind.dim), np.asarray(getattr(state, attr)),
+                   {"units": units, "long_name": long_name})
+            for name, (attr, units, long_name) in outputs.items()}
+    return xr.Dataset(data_vars=data, coords=coords, attrs=attrs)

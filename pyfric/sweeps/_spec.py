@@ -1,0 +1,178 @@
+"""A sweep's specification: everything that determines its result.
+
+:class:`Spec` is frozen and picklable (it travels to every worker with each
+chunk) and has a canonical form whose hash names a checkpoint directory's
+sweep.  It holds the surface source (:mod:`._surfaces`), the keys and
+values of the two grid axes (:mod:`._axes`), the material, the heating
+mode, the number of realizations and the root seed.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass, fields, is_dataclass
+
+import numpy as np
+
+from .. import _validate as _v
+from ._axes import LOAD_AXES, VELOCITY_AXES, pick_axis
+from ._surfaces import SelfAffineSurface
+
+__all__ = ["Spec", "make_spec", "OUTPUTS", "HEATED_OUTPUTS", "canonical_material"]
+
+#: Per-realization output variables: name -> (SteadyState field, units, long name).
+OUTPUTS = {
+    "mu": ("mu", "1", "friction coefficient F_x/F_N (eq 21); NaN without contact"),
+    "F_N": ("normal_force", "N", "normal force (1-D substitute model)"),
+    "F_x": ("tangential_force", "N", "tangential force |sum f_i slope_i| (eq 20)"),
+    "contact_fraction": ("contact_fraction", "1", "N_cont/N = L_cont/L (eq 22)"),
+    "gradz_cont": ("contact_rms_slope", "1",
+                   "RMS slope over contact sites (eq 23); NaN without contact"),
+}
+#: Added when the material heats (docs/model.md section 4).
+HEATED_OUTPUTS = {
+    "mean_dT": ("mean_temperature_rise", "K",
+                "mean flash temperature rise over contact sites; NaN without contact"),
+    "max_dT": ("max_temperature_rise", "K",
+               "largest flash temperature rise; NaN without contact"),
+}
+
+_FORMAT = 1
+
+
+def _hex_value(value):
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, (int, float, np.integer, np.floating)):
+        return float(value).hex()
+    if isinstance(value, (tuple, list, np.ndarray)):
+        return [_hex_value(x) for x in value]
+    return str(value)
+
+
+def canonical_material(material) -> dict:
+    """Every field of a material dataclass, floats as exact hex strings.
+
+    A material class other than :class:`pyfric.Material` also records its
+    class name, so two models with the same numbers never share a hash.
+    """
+    if not is_dataclass(material):
+        raise ValueError(f"material must be a dataclass, got {type(material).__name__}")
+    out = {f.name: _hex_value(getattr(material, f.name)) for f in fields(material)}
+    from ..material import Material
+
+    if type(material) is not Material:
+        out["class"] = type(material).__qualname__
+    return out
+
+
+@dataclass(frozen=True)
+class Spec:
+    surface: SelfAffineSurface
+    load_axis: str           # key of LOAD_AXES
+    load_values: tuple
+    velocity_axis: str       # key of VELOCITY_AXES
+    velocity_values: tuple
+    material: object
+    heating: str             # "carried", "ambient" or "none"
+    realizations: int
+    seed: int
+
+    @property
+    def load(self):
+        return LOAD_AXES[self.load_axis]
+
+    @property
+    def velocity(self):
+        return VELOCITY_AXES[self.velocity_axis]
+
+    @property
+    def heated(self) -> bool:
+        return self.heating != "none"
+
+    @property
+    def outputs(self) -> dict:
+        return {**OUTPUTS, **(HEATED_OUTPUTS if self.heated else {}), **self.load.outputs}
+
+    @property
+    def grid_shape(self) -> tuple:
+        return (len(self.load_values), len(self.velocity_values))
+
+    def si_axes(self, i):
+        """(load, velocity) in SI, as handed to the solver, for surface i."""
+        return (self.load.to_si(self.load_values, self, i),
+                self.velocity.to_si(self.velocity_values, self, i))
+
+    def canonical(self) -> dict:
+        def hexes(xs):
+            return [float(x).hex() for x in xs]
+
+        return {
+            **self.surface.canonical(),
+            "d_kind": self.load.dim,
+            "d_values": hexes(self.load_values),
+            "v_kind": self.velocity.dim,
+            "v_values": hexes(self.velocity_values),
+            "material": canonical_material(self.material),
+            "heating": self.heating,
+            "realizations": self.realizations,
+            "seed": str(self.seed),
+        }
+
+    def digest(self) -> str:
+        from .. import __version__
+
+        payload = {"format": _FORMAT, "pyfric": __version__, "spec": self.canonical()}
+        text = json.dumps(payload, sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _seed_value(seed):
+    if seed is None:
+        return int(np.random.SeedSequence().entropy)
+    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)):
+        raise ValueError(f"seed must be a non-negative integer or None, got {seed!r}")
+    if seed < 0:
+        raise ValueError(f"seed must be a non-negative integer, got {seed}")
+    return int(seed)
+
+
+def _self_affine(hurst, n, length, rms_height) -> SelfAffineSurface:
+    hurst = np.atleast_1d(np.asarray(hurst, dtype=np.float64))
+    hurst = _v.real_array("hurst", hurst, ndim=1, low=0.0, high=1.0)
+    return SelfAffineSurface(
+        hurst=tuple(hurst.tolist()), n=_v.integer("n", n, minimum=4),
+        length=_v.real("length", length, low=0.0, low_open=True),
+        rms_height=_v.real("rms_height", rms_height, low=0.0, low_open=True),
+    )
+
+
+def make_spec(*, surface, loads: dict, velocities: dict, material, heating,
+              realizations, seed) -> Spec:
+    """Validate everything; ``loads`` / ``velocities``: axis key -> values or None."""
+    from ..contact import _check_heating, _check_material
+
+    material = _check_material(material)
+    load_axis, load_values = pick_axis(LOAD_AXES, loads, "load")
+    velocity_axis, velocity_values = pick_axis(VELOCITY_AXES, velocities, "velocity")
+    realizations = _v.integer("realizations", realizations, minimum=1)
+    if velocity_axis == "v_h" and material.viscosity == 0.0:
+        raise ValueError("material.viscosity must be > 0 for dimensionless velocities v_h")
+    return Spec(
+        surface=surface, load_axis=load_axis, load_values=tuple(load_values.tolist()),
+        velocity_axis=velocity_axis, velocity_values=tuple(velocity_values.tolist()),
+        material=material, heating=_check_heating(heating, material),
+        realizations=realizations, seed=_seed_value(seed),
+    )
+
+
+def _make_spec(hurst, dbar, indentation, v_h, velocity, material, heating, n,
+               length, rms_height, realizations, seed) -> Spec:
+    """The flat signature of the single-module sweep (kept for the benchmarks)."""
+    return make_spec(surface=_self_affine(hurst, n, length, rms_height),
+                     loads={"dbar": dbar, "indentation": indentation},
+                     velocities={"v_h": v_h, "velocity": velocity},
+                     material=material, heating=heating, realizations=realizations,
+                     seed=seed)
+

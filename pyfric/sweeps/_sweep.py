@@ -1,0 +1,216 @@
+"""The sweep itself: cut into chunks, run them, checkpoint them, reduce once."""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import sys
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import _validate as _v
+from ..material import PAPER_MATERIAL, Material
+from ._checkpoint import Checkpoint
+from ._chunk import chunks as _chunks
+from ._chunk import default_chunk_size, run_chunk
+from ._dataset import assemble
+from ._executors import in_flight, parallelism, resolve_executor
+from ._spec import _self_affine, make_spec
+
+__all__ = ["sweep", "SweepStats"]
+
+
+@dataclass
+class SweepStats:
+    """What a :func:`sweep` call did (``return_stats=True``)."""
+
+    chunks: int = 0
+    computed: int = 0
+    from_checkpoint: int = 0
+    wall_time: float = 0.0
+    computed_chunks: list = field(default_factory=list)
+
+
+def _progress_enabled(progress) -> bool:
+    if progress is None:
+        try:
+            return sys.stderr.isatty()
+        except (AttributeError, ValueError):
+            return False
+    return bool(progress)
+
+
+def sweep(
+    *,
+    hurst,
+    dbar=None,
+    v_h=None,
+    indentation=None,
+    velocity=None,
+    material: Material = PAPER_MATERIAL,
+    heating=None,
+    n: int = 5000,
+    length: float = 0.01,
+    rms_height: float = 0.5e-6,
+    realizations: int = 200,
+    seed=0,
+    executor=None,
+    workers: int | None = None,
+    chunk_size: int | None = None,
+    checkpoint=None,
+    progress=None,
+    return_stats: bool = False,
+):
+    """Steady-state friction over Hurst x indentation x velocity x realization.
+
+    Parameters
+    ----------
+    hurst : float or array_like
+        Hurst exponents H in [0, 1].
+    dbar, indentation : array_like
+        Exactly one: dimensionless indentation d/h (>= 0) or d in m (>= 0).
+    v_h, velocity : array_like
+        Exactly one: vH = eta0 v0 gradz/(G h) (>= 0) or v0 in m/s (>= 0).
+        vH converts to v0 with the ensemble gradz of each H
+        (:func:`pyfric.surface.rms_slope_exact`), so v0 depends on H.
+    material : Material
+        Default :data:`pyfric.PAPER_MATERIAL` (which heats).  Pass
+        ``Material(10e6, 1e4)`` for the isothermal model.
+    heating : None, "carried" or "ambient"
+        Free relaxation of heated material (docs/model.md section 4); ignored
+        without heating.  None means "carried".
+    n, length, rms_height : int, float, float
+        Surface: N sites (>= 4), L in m (> 0), RMS height h in m (> 0).
+        Paper values 5000, 0.01 m, 0.5 um.
+    realizations : int
+        R realizations per Hurst value (>= 1).
+    seed : int or None
+        Root seed (>= 0); realization r comes from its child r.  None draws
+        fresh entropy (recorded in the Dataset's attrs).
+    executor : concurrent.futures.Executor or distributed.Client, optional
+        Where the chunks run.  Default: a process pool of ``workers``
+        processes (all cores), or in-process when ``workers == 1``.
+    workers : int, optional
+        Size of the default process pool (ignored with ``executor``).
+        Default: the environment variable ``PYFRIC_SWEEP_WORKERS`` if set
+        (``pyfric reproduce`` sets it in each notebook it runs), else all
+        cores.
+    chunk_size : int, optional
+        Realizations per chunk (default: about eight chunks per worker, at
+        most 50 realizations).  The result does not depend on it.
+    checkpoint : path, optional
+        Directory for finished chunks; a sweep started again with the same
+        arguments computes only the missing ones (with the chunk size the
+        directory was started with, unless ``chunk_size`` is given).
+    progress : bool or None
+        tqdm progress bar on stderr; None (default) shows it only when
+        stderr is a terminal.
+    return_stats : bool
+        Also return a :class:`SweepStats`.
+
+    Returns
+    -------
+    xarray.Dataset (and SweepStats if ``return_stats``)
+        Dimensions ``hurst``, ``dbar`` or ``d``, ``v_h`` or ``v0``,
+        ``realization``.  Per-realization variables mu, F_N, F_x,
+        contact_fraction, gradz_cont (and mean_dT, max_dT when heated);
+        for each, ``<name>_mean`` and ``<name>_sem`` over realizations,
+        ignoring NaN (no contact), and ``n_contact``, the number of
+        realizations in contact.  Coordinates carry units in their attrs;
+        the Dataset's attrs hold every input, the seed, the heating mode and
+        the pyfric version.
+    """
+    start = time.perf_counter()
+    spec = make_spec(
+        surface=_self_affine(hurst, n, length, rms_height),
+        loads={"dbar": dbar, "indentation": indentation},
+        velocities={"v_h": v_h, "velocity": velocity},
+        material=material, heating=heating, realizations=realizations, seed=seed,
+    )
+    if chunk_size is not None:
+        chunk_size = _v.integer("chunk_size", chunk_size, minimum=1)
+    default_size = default_chunk_size(spec, parallelism(executor, workers))
+    store = None
+    if checkpoint is not None:
+        store = Checkpoint(checkpoint, spec, chunk_size, default_size)
+        chunk_size = store.chunk_size
+    chunk_size = chunk_size or default_size
+    chunks = _chunks(spec, chunk_size)
+    names = list(spec.outputs)
+    nd, nv = spec.grid_shape
+
+    # Per-realization arrays, filled chunk by chunk; reduced once at the end.
+    full = {name: np.full((spec.surface.size, spec.realizations, nd, nv), np.nan)
+            for name in names}
+    stats = SweepStats(chunks=len(chunks))
+
+    def place(chunk, result):
+        ih, r0, r1 = chunk
+        for name in names:
+            full[name][ih, r0:r1] = result[name]
+
+    todo = []
+    for chunk in chunks:
+        cached = None if store is None else store.load(
+            *chunk, names, (chunk[2] - chunk[1], nd, nv))
+        if cached is None:
+            todo.append(chunk)
+        else:
+            place(chunk, cached)
+            stats.from_checkpoint += 1
+
+    from tqdm.auto import tqdm
+
+    bar = tqdm(total=spec.surface.size * spec.realizations, unit="realization",
+               desc="pyfric sweep", disable=not _progress_enabled(progress),
+               file=sys.stderr, smoothing=0.1)
+    bar.update(sum(r1 - r0 for _, r0, r1 in chunks) - sum(r1 - r0 for _, r0, r1 in todo))
+    try:
+        if todo:
+            _run_chunks(spec, todo, executor, workers, store, place, stats, bar)
+    finally:
+        bar.close()
+
+    ds = assemble(spec, full)
+    stats.wall_time = time.perf_counter() - start
+    return (ds, stats) if return_stats else ds
+
+
+def _run_chunks(spec, todo, executor, workers, store, place, stats, bar):
+    pool, owned = resolve_executor(executor, workers)
+    try:
+        # A bounded number of chunks in flight: each finished chunk is
+        # checkpointed as soon as it is done (with the in-process
+        # executor, right after it ran), and results do not pile up.
+        window = in_flight(pool, len(todo))
+        queue = iter(todo)
+        running = {}
+
+        def submit_more():
+            for chunk in queue:
+                running[pool.submit(run_chunk, spec, *chunk)] = chunk
+                if len(running) >= window:
+                    break
+
+        submit_more()
+        while running:
+            finished, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED)
+            for future in finished:
+                chunk = running.pop(future)
+                result = future.result()
+                if store is not None:
+                    store.save(*chunk, result)
+                place(chunk, result)
+                stats.computed += 1
+                stats.computed_chunks.append(chunk)
+                bar.update(chunk[2] - chunk[1])
+            submit_more()
+    except BaseException:
+        if owned:
+            pool.shutdown(wait=False, cancel_futures=True)
+            owned = False
+        raise
+    finally:
+        if owned:
+            pool.shutdown(wait=True)
