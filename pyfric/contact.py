@@ -83,6 +83,30 @@ class SteadyState:
         """L_cont = N_cont dx in m (eq 22)."""
         return self.contact_count * self.dx
 
+    def to_dataset(self, *, rms_height=None, rms_slope=None, material=None):
+        """This steady state as an :class:`xarray.Dataset`, labelled like a sweep.
+
+        The variables and coordinates of :func:`pyfric.sweep` on SI axes,
+        without its ``hurst`` and ``realization`` dimensions: ``mu``,
+        ``F_N``, ``F_x``, ``contact_fraction``, ``gradz_cont`` (and
+        ``mean_dT``, ``max_dT`` when heated) over the dimensions ``d`` (m)
+        and ``v0`` (m/s).
+
+        Parameters
+        ----------
+        rms_height : float, optional
+            h in m: adds the coordinate ``dbar = d/h`` along ``d``.
+        rms_slope : float, optional
+            gradz: with ``rms_height`` and ``material``, adds
+            ``v_h = eta0 v0 gradz/(G h)`` along ``v0``.
+        material : Material, optional
+            Recorded in the attributes (``material_*``, and chi with h).
+        """
+        from .sweeps._dataset import steady_state_dataset
+
+        return steady_state_dataset(self, rms_height=rms_height, rms_slope=rms_slope,
+                                    material=material)
+
 
 @dataclass(frozen=True)
 class SteadyProfile:

@@ -313,3 +313,112 @@ def test_progress_bar_only_on_a_terminal(capsys):
     assert capsys.readouterr().err == ""
     sweeps.sweep(**{**kw, "progress": True}, workers=1)
     assert "pyfric sweep" in capsys.readouterr().err
+
+
+# ------------------------------------------- one steady state, labelled alike
+
+@pytest.mark.parametrize("material", [MAT, pyfric.PAPER_MATERIAL], ids=["isothermal", "heated"])
+def test_steady_state_to_dataset_reads_like_a_sweep(material):
+    """One realization computed directly, labelled by to_dataset, against the
+    same realization inside a sweep on SI axes: same names, units, values."""
+    n, h, hurst = 256, 0.5e-6, 0.6
+    d = np.array([0.2e-6, 0.5e-6, 1e-6])
+    v0 = np.array([1e-3, 0.05, 2.0])
+    sw = sweeps.sweep(hurst=hurst, indentation=d, velocity=v0, material=material, n=n,
+                      rms_height=h, realizations=2, seed=4, workers=1, progress=False)
+    z = surface.self_affine(n, 0.01, h, hurst, realizations=2, seed=4)[1]
+    gradz = surface.rms_slope_exact(n, 0.01, h, hurst)
+    one = contact.steady_state(z, 0.01 / n, d, v0, material).to_dataset(
+        rms_height=h, rms_slope=gradz, material=material)
+    expected = sw.isel(hurst=0, realization=1)
+    per_realization = [v for v in sw.data_vars if "realization" in sw[v].dims]
+    assert sorted(one.data_vars) == sorted(per_realization)
+    assert ("mean_dT" in one) == material.has_heating
+    for name in one.data_vars:
+        assert one[name].dims == ("d", "v0")
+        np.testing.assert_array_equal(one[name].values, expected[name].values, err_msg=name)
+        assert one[name].attrs == sw[name].attrs, name
+    for name in ("d", "v0", "dbar", "v_h", "gradz"):
+        np.testing.assert_array_equal(one[name].values, expected[name].values, err_msg=name)
+        assert one[name].attrs["units"] == sw[name].attrs["units"], name
+    assert one.attrs["heating"] == sw.attrs["heating"]
+    assert one.attrs["chi"] == sw.attrs["chi"]
+    assert float((one.mu / one.gradz).sel(d=1e-6, v0=2.0)) == float(
+        (expected.mu / expected.gradz).sel(d=1e-6, v0=2.0))
+
+
+def test_steady_state_to_dataset_without_surface_numbers():
+    z = surface.self_affine(64, 0.01, 0.5e-6, 0.7, realizations=1, seed=1)[0]
+    ds = contact.steady_state(z, 0.01 / 64, [0.0, 1e-6], [0.0, 1.0], MAT).to_dataset()
+    assert set(ds.coords) == {"d", "v0"}
+    assert ds.d.attrs["units"] == "m" and ds.v0.attrs["units"] == "m/s"
+    assert ds.attrs["n"] == 64 and ds.attrs["dx"] == 0.01 / 64
+    with pytest.raises(ValueError, match="rms_height"):
+        contact.steady_state(z, 0.01 / 64, 0.0, 1.0, MAT).to_dataset(rms_height=-1.0)
+
+
+# ---------------------------------------------- workers, chunks, schedulers
+
+def test_workers_environment_variable_sizes_the_default_pool(monkeypatch):
+    from pyfric.sweeps import _executors
+
+    def no_pool(workers):
+        raise AssertionError(f"a process pool of {workers} was started")
+
+    monkeypatch.setattr(_executors, "_process_pool", no_pool)
+    kw = {**SMALL, "hurst": [0.5], "realizations": 2}
+    monkeypatch.setenv(sweeps.WORKERS_ENV, "1")
+    in_process = sweeps.sweep(**kw)  # one worker: in-process, no pool
+    monkeypatch.setenv(sweeps.WORKERS_ENV, "3")
+    with pytest.raises(AssertionError, match="pool of 3"):
+        sweeps.sweep(**kw)
+    _assert_bit_identical(in_process, sweeps.sweep(**kw, workers=1))  # the argument wins
+    for bad in ("0", "two", "-1"):
+        monkeypatch.setenv(sweeps.WORKERS_ENV, bad)
+        with pytest.raises(ValueError, match=sweeps.WORKERS_ENV):
+            sweeps.sweep(**kw)
+
+
+def test_checkpoint_remembers_its_chunk_size(tmp_path):
+    kw = {**SMALL, "hurst": [0.5], "realizations": 5}
+    first, s1 = sweeps.sweep(**kw, workers=1, chunk_size=2, checkpoint=tmp_path,
+                             return_stats=True)
+    assert s1.chunks == 3 and len(list(tmp_path.glob("chunk-*.npz"))) == 3
+    # no chunk_size: the directory's (the default for 1 worker would be 5)
+    again, s2 = sweeps.sweep(**kw, workers=1, checkpoint=tmp_path, return_stats=True)
+    assert (s2.chunks, s2.computed, s2.from_checkpoint) == (3, 0, 3)
+    _assert_bit_identical(first, again)
+
+
+def test_cli_scheduler_runs_on_a_dask_cluster_with_the_same_checkpoints(tmp_path, capsys):
+    distributed = pytest.importorskip("distributed")
+    cfg = tmp_path / "sweep.toml"
+    cfg.write_text(GOOD_TOML)
+    ckpt = tmp_path / "ck"
+    on_cluster = tmp_path / "cluster.nc"
+    # In-process workers over real TCP: the address is what a user passes.
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
+                                  protocol="tcp", host="127.0.0.1",
+                                  dashboard_address=None) as cluster:
+        status = cli.main(["sweep", str(cfg), "--out", str(on_cluster), "--no-progress",
+                           "--scheduler", cluster.scheduler_address,
+                           "--checkpoint", str(ckpt)])
+        err = capsys.readouterr().err
+        assert status == 0, err
+        assert f"6 computed on {cluster.scheduler_address}" in err
+        # the cluster's scheduler saw every chunk (2 H x 3 realizations, chunks of 1)
+        assert cluster.scheduler.task_prefixes["run_chunk"].state_counts["memory"] == 6
+        assert cli.main(["sweep", str(cfg), "--out", str(tmp_path / "x.nc"),
+                         "--scheduler", cluster.scheduler_address, "--workers", "2"]) == 2
+        assert "not both" in capsys.readouterr().err
+    # resumed locally: every chunk from the cluster's checkpoint, same bits
+    local = tmp_path / "local.nc"
+    assert cli.main(["sweep", str(cfg), "--out", str(local), "--no-progress",
+                     "--workers", "1", "--checkpoint", str(ckpt)]) == 0
+    assert "(0 computed" in capsys.readouterr().err
+    direct = sweeps.sweep(hurst=[0.5, 0.9], dbar=np.linspace(0.2, 1.0, 3),
+                          v_h=np.logspace(-2, 1, 4), n=128, realizations=3, seed=5,
+                          material=MAT, workers=1, progress=False)
+    for path in (on_cluster, local):
+        with xr.open_dataset(path, engine="h5netcdf") as ds:
+            _assert_bit_identical(direct, ds.load())

@@ -122,7 +122,7 @@ def steady_state_dataset(state, *, rms_height=None, rms_slope=None, material=Non
         attrs.update(rms_height=h, rms_height_units="m")
     if rms_slope is not None:
         gradz = real("rms_slope", rms_slope, low=0.0, low_open=True)
-        attrs["gradz"] = gradz
+        coords["gradz"] = ((), gradz, {"units": "1", "long_name": "RMS slope gradz (eq 14)"})
     if material is not None:
         from ..contact import _check_material
 
