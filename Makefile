@@ -9,7 +9,7 @@ export PATH := $(BIN):$(PATH)
 # Figures land here; `make reproduce OUT=elsewhere` to change.
 OUT ?= out/figures
 
-.PHONY: setup reproduce test bench clean
+.PHONY: setup reproduce test bench lab clean
 
 setup: $(STAMP)
 
@@ -20,9 +20,17 @@ $(STAMP): pyproject.toml tools/bootstrap.sh
 reproduce: $(STAMP)
 	pyfric reproduce --out $(OUT)
 
+# One pytest worker per core (pytest-xdist); --dist loadfile keeps every cell of
+# a notebook on one worker, in order, as nbval needs (reproduce/conftest.py gives
+# the notebooks' sweeps their share of the cores).
 test: $(STAMP)
-	python -m pytest -q tests reproduce --nbval --nbval-current-env \
-	    --nbval-sanitize-with reproduce/sanitize.cfg -p no:cacheprovider
+	python -m pytest -q -n auto --dist loadfile tests reproduce --nbval \
+	    --nbval-current-env --nbval-sanitize-with reproduce/sanitize.cfg -p no:cacheprovider
+
+# JupyterLab on reproduce/, with the venv's own kernel (the one nbval uses);
+# Jupyter refuses root without --allow-root (the set-up runs as root here).
+lab: $(STAMP)
+	jupyter lab --notebook-dir=reproduce $(if $(filter 0,$(shell id -u)),--allow-root)
 
 bench: $(STAMP)
 	python benchmarks/run.py

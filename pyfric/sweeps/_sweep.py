@@ -160,11 +160,14 @@ def sweep(
             place(chunk, cached)
             stats.from_checkpoint += 1
 
-    from tqdm.auto import tqdm
+    show = _progress_enabled(progress)
+    if show:
+        from tqdm.auto import tqdm
+    else:  # tqdm.auto would warn in a notebook without ipywidgets, even for no bar
+        from tqdm import tqdm
 
     bar = tqdm(total=spec.surface.size * spec.realizations, unit="realization",
-               desc="pyfric sweep", disable=not _progress_enabled(progress),
-               file=sys.stderr, smoothing=0.1)
+               desc="pyfric sweep", disable=not show, file=sys.stderr, smoothing=0.1)
     bar.update(sum(r1 - r0 for _, r0, r1 in chunks) - sum(r1 - r0 for _, r0, r1 in todo))
     try:
         if todo:
