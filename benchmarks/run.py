@@ -11,7 +11,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
 
-SECTIONS = ["bench_surface", "bench_chain", "bench_thermal", "bench_sweep"]
+SECTIONS = ["bench_surface", "bench_chain", "bench_thermal", "bench_sweep", "bench_reproduce"]
 
 
 def main(argv):

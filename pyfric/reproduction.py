@@ -241,7 +241,12 @@ async def _execute_all(paths, *, jobs, timeout, env_for, done, sockets: Path):
     async def one(path, nb):
         async with slots:
             start = time.perf_counter()
+            # shutdown_kernel="immediate": the notebook is done and its outputs are
+            # in; a graceful shutdown of a kernel whose sweeps started a process
+            # pool waits ~2.5 s for multiprocessing's resource tracker, which
+            # ignores the kernel's SIGTERM to its children.
             client = NotebookClient(nb, timeout=timeout, kernel_name="python3",
+                                    shutdown_kernel="immediate",
                                     config=_kernel_config(sockets / path.stem),
                                     resources={"metadata": {"path": str(path.parent)}})
             try:

@@ -422,3 +422,18 @@ def test_cli_scheduler_runs_on_a_dask_cluster_with_the_same_checkpoints(tmp_path
     for path in (on_cluster, local):
         with xr.open_dataset(path, engine="h5netcdf") as ds:
             _assert_bit_identical(direct, ds.load())
+
+
+def test_si_axes_equal_direct_steady_states():
+    """A sweep on SI axes (as Figs 11, 12, 14 and the master curves use) is,
+    realization by realization, contact.steady_state on the synthesized profiles."""
+    d = np.array([0.1e-6, 1e-6])
+    v0 = np.logspace(-5, 1, 5)
+    ds = sweeps.sweep(hurst=[0.3, 0.7], indentation=d, velocity=v0, material=pyfric.PAPER_MATERIAL,
+                      n=256, realizations=3, seed=8, workers=1, progress=False)
+    for ih, hurst in enumerate((0.3, 0.7)):
+        z = surface.self_affine(256, 0.01, 0.5e-6, hurst, realizations=3, seed=8)
+        for r in range(3):
+            res = contact.steady_state(z[r], 0.01 / 256, d, v0, pyfric.PAPER_MATERIAL)
+            for name, attr in (("mu", "mu"), ("F_N", "normal_force"), ("max_dT", "max_temperature_rise")):
+                np.testing.assert_array_equal(ds[name].values[ih, r], getattr(res, attr))
