@@ -45,12 +45,16 @@ class AxisKind:
     to_si: Callable
     #: (values, spec) -> {name: (dims, array, attrs)}: the other labellings.
     companions: Callable
-    low: float = 0.0
+    #: Allowed values: >= low (> low if low_open); None: any finite value.
+    low: float | None = 0.0
     low_open: bool = False
 
     @property
     def allowed(self) -> str:
-        text = f"{'>' if self.low_open else '>='} {self.low:g}"
+        if self.low is None:
+            text = "any finite value"
+        else:
+            text = f"{'>' if self.low_open else '>='} {self.low:g}"
         return text if self.units == "1" else f"{text} ({self.units})"
 
     def check(self, values) -> np.ndarray:
