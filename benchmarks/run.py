@@ -11,7 +11,10 @@ import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
 
-SECTIONS = ["bench_surface", "bench_chain", "bench_thermal", "bench_sweep", "bench_reproduce"]
+SECTIONS = ["bench_surface", "bench_chain", "bench_thermal", "bench_sweep"]
+
+# The whole reproduction, twice (about two minutes): after the kernels.
+SECTIONS.append("bench_reproduce")
 
 
 def main(argv):

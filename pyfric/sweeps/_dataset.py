@@ -108,6 +108,13 @@ def steady_state_dataset(state, *, rms_height=None, rms_slope=None, material=Non
     from .. import __version__
     from .._validate import real
 
+    # Labelled on the SI axes the state was solved on.  A load-controlled
+    # state (control "load", docs/model.md section 6) is labelled once the
+    # sweep has its load axis kind: map its control to that kind here.
+    control = getattr(state, "control", "displacement")
+    if control != "displacement":
+        raise ValueError(f"to_dataset: a steady state under {control!r} control has no "
+                         "sweep labelling yet (pyfric.sweeps has no such load axis)")
     d_kind, v_kind = LOAD_AXES["indentation"], VELOCITY_AXES["velocity"]
     d = np.asarray(state.indentation, dtype=np.float64)
     v0 = np.asarray(state.velocity, dtype=np.float64)
