@@ -8,10 +8,11 @@ dataclass with
 
 ``dim``
     the name of the outer Dataset dimension (``"hurst"``);
-``size``, ``n``, ``dx``, ``rms_height``
-    number of surfaces, sites per profile, site spacing in m, and the RMS
-    height h in m that dimensionless indentations dbar = d/h refer to (one
-    value for the whole source);
+``size``, ``n``, ``length``, ``dx``, ``rms_height``
+    number of surfaces, sites per profile, profile length L = n dx and site
+    spacing in m, and the RMS height h in m that dimensionless indentations
+    dbar = d/h (and loads fbar = F_N/(4 G L h)) refer to (one value for the
+    whole source);
 ``rms_slope(i)``
     the slope gradz of surface i that normalises mu and converts vH;
 ``profiles(i, seed, r0, r1)``
