@@ -14,15 +14,22 @@ import pytest
 from pyfric import cli, reproduction
 from pyfric.sweeps import WORKERS_ENV
 
-# Each tiny notebook records when it ran, what it was told, and one claim.
+# Each tiny notebook records when it ran and what it was told, waits (up to
+# 30 s) until its partner notebook, if any, has started (so two notebooks
+# only pass together if they run at the same time), and states one claim.
 _CELL = """\
 import json, os, time
 from pyfric.reproduction import claim, report
+log = {log!r}
 start = time.time()
+open(os.path.join(log, "{name}.started"), "w").close()
+while {partner!r} and not os.path.exists(os.path.join(log, "{partner}.started")):
+    assert time.time() < start + 30, "{partner} did not run at the same time"
+    time.sleep(0.02)
 time.sleep({sleep})
 info = {{"start": start, "end": time.time(), "workers": os.environ.get("{env}"),
         "figures": os.environ.get("PYFRIC_FIGURE_DIR")}}
-with open(os.path.join({log!r}, "{name}.json"), "w") as fh:
+with open(os.path.join(log, "{name}.json"), "w") as fh:
     json.dump(info, fh)
 report(claim("{name}", "a claim of {name}", "1", "{value}", {value} == 1))
 """
@@ -31,8 +38,9 @@ report(claim("{name}", "a claim of {name}", "1", "{value}", {value} == 1))
 def _notebooks(folder: Path, log: Path, specs) -> None:
     folder.mkdir()
     log.mkdir(exist_ok=True)
-    for name, sleep, value in specs:
-        src = _CELL.format(sleep=sleep, env=WORKERS_ENV, log=str(log), name=name, value=value)
+    for name, sleep, value, *partner in specs:
+        src = _CELL.format(sleep=sleep, env=WORKERS_ENV, log=str(log), name=name, value=value,
+                           partner=partner[0] if partner else "")
         nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(src)])
         nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
                                      "language": "python"}
@@ -51,8 +59,9 @@ def no_workers_env(monkeypatch):
 def test_notebooks_run_at_once_quietly_with_their_share_of_the_cores(
         tmp_path, capfd, no_workers_env):
     folder, log, out = tmp_path / "nb", tmp_path / "log", tmp_path / "out"
-    # "b_slow" is alphabetically first among the slow ones but finishes last
-    _notebooks(folder, log, [("a_fast", 0.0, 1), ("b_slow", 2.0, 1), ("c_mid", 1.0, 1)])
+    # a_fast and b_slow wait for each other: they pass only if run at once
+    _notebooks(folder, log, [("a_fast", 0.0, 1, "b_slow"), ("b_slow", 1.0, 1, "a_fast"),
+                             ("c_mid", 0.0, 1)])
     claims = reproduction.run(folder, out, jobs=2)
     text = capfd.readouterr()
     # one line per notebook as it finishes, then the table, then the total
@@ -63,10 +72,10 @@ def test_notebooks_run_at_once_quietly_with_their_share_of_the_cores(
     # nothing from the kernels: no transport warning, no log lines
     assert "WARNING" not in text.err and "IPKernelApp" not in text.err, text.err
     assert "without encryption" not in text.out + text.err
-    # two ran at once: the slow one overlapped another notebook
-    b = _ran(log, "b_slow")
-    others = [_ran(log, n) for n in ("a_fast", "c_mid")]
-    assert any(o["start"] < b["end"] and b["start"] < o["end"] for o in others)
+    # two ran at once (a_fast and b_slow met), and c_mid only after a slot was free
+    a, b, c = (_ran(log, n) for n in ("a_fast", "b_slow", "c_mid"))
+    assert a["start"] < b["end"] and b["start"] < a["end"]
+    assert c["start"] >= min(a["end"], b["end"])
     # each kernel was told its share of the cores, and where figures go
     share = str(max(1, (os.cpu_count() or 1) // 2))
     assert {_ran(log, n)["workers"] for n in ("a_fast", "b_slow", "c_mid")} == {share}
