@@ -14,6 +14,9 @@ sys.path.insert(0, os.path.dirname(__file__))
 SECTIONS = ["bench_surface", "bench_chain", "bench_load", "bench_thermal", "bench_sweep",
             "bench_prony"]
 
+# The whole reproduction, twice (about two minutes): after the kernels.
+SECTIONS.append("bench_reproduce")
+
 
 def main(argv):
     wanted = argv[1:] or SECTIONS

@@ -68,7 +68,6 @@ py.install_sources(
     'cli.py',
     'info.py',
     'reproduction.py',
-    'sweeps.py',
     'thermal.py',
     'prony.py',
     'prony_contact.py',
@@ -82,4 +81,22 @@ py.install_sources(
 py.install_sources(
   ['data/README.md', 'data/dma_master_curve.csv', 'data/dma_shift_factors.csv'],
   subdir: 'pyfric/data',
+)
+
+# pyfric.sweeps: one module per concern (see its __init__ docstring).
+py.install_sources(
+  [
+    'sweeps/__init__.py',
+    'sweeps/_axes.py',
+    'sweeps/_checkpoint.py',
+    'sweeps/_chunk.py',
+    'sweeps/_cli.py',
+    'sweeps/_dataset.py',
+    'sweeps/_executors.py',
+    'sweeps/_spec.py',
+    'sweeps/_surfaces.py',
+    'sweeps/_sweep.py',
+    'sweeps/config.py',
+  ],
+  subdir: 'pyfric/sweeps',
 )
