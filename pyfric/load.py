@@ -55,6 +55,7 @@ from .contact import (
     _grid_axis,
     _run_lanes,
 )
+from .prony import PronyMaterial
 
 __all__ = ["steady_state_at_load"]
 
@@ -133,7 +134,10 @@ def steady_state_at_load(
         :func:`pyfric.contact.steady_state_dimensionless`).
     velocity : float or array_like (nv,)
         v0 in m/s (>= 0, at most :func:`pyfric.contact.max_velocity`).
-    material : Material
+    material : Material or PronyMaterial
+        A PronyMaterial is solved by :func:`pyfric.prony_load.steady_state_at_load`
+        (docs/model.md section 8), which reports loads that no steady state
+        carries in ``load_attained``.
     periodic : bool
         As :func:`pyfric.contact.steady_state`; a single asperity (False)
         needs a domain that covers the contact at the largest load.
@@ -173,6 +177,10 @@ def steady_state_at_load(
     benchmark (16 loads from light to full contact x 32 speeds, N = 5000)
     takes about 4.5 evaluations per case on average, at most 8.
     """
+    if isinstance(material, PronyMaterial):  # docs/model.md sections 6 and 8
+        from . import prony_load
+        return prony_load.steady_state_at_load(profile, dx, normal_force, velocity, material,
+                                               periodic=periodic, heating=heating, rtol=rtol)
     z0, dx = _check_profile(profile, dx)
     material = _check_material(material)
     mode = _check_heating(heating, material)

@@ -71,6 +71,7 @@ py.install_sources(
     'thermal.py',
     'prony.py',
     'prony_contact.py',
+    'prony_load.py',
     'shift.py',
     'datasets.py',
   ],

@@ -26,7 +26,7 @@ import numpy as np
 from . import _validate as _v
 from ._kernels import prony_grid as _prony_grid
 from ._kernels import prony_profile as _prony_profile
-from .contact import SteadyProfile, SteadyState, _check_profile, _grid_axis
+from .contact import SteadyProfile, SteadyState, _check_profile, _grid_axis, _indentation_axis
 from .prony import PronyMaterial
 
 __all__ = ["steady_state", "steady_profile"]
@@ -83,7 +83,7 @@ def steady_state(profile, dx, indentation, velocity, material, *, periodic=True,
     """
     z0, dx = _check_profile(profile, dx)
     args = _check(material, heating, periodic)
-    d = _grid_axis("indentation", indentation)
+    d = _indentation_axis("indentation", indentation)
     v = _grid_axis("velocity", velocity)
     fn, fxs, nc, s2, passes, status = _prony_grid(
         z0=z0, dx=dx, periodic=int(bool(periodic)), d=d, v=v, **args)
@@ -113,7 +113,7 @@ def steady_profile(profile, dx, indentation, velocity, material, *, periodic=Tru
     """The steady state of one (d, v0) site by site, as :func:`pyfric.contact.steady_profile`."""
     z0, dx = _check_profile(profile, dx)
     args = _check(material, heating, periodic)
-    d = _grid_axis("indentation", indentation)
+    d = _indentation_axis("indentation", indentation)
     v = _grid_axis("velocity", velocity)
     if d.size != 1 or v.size != 1:
         raise ValueError("indentation and velocity must be scalars for steady_profile")
