@@ -237,6 +237,89 @@ class PronyMaterial:
                              tuple(tau * a_t for tau in self.relaxation_times),
                              viscosity=self.viscosity * a_t)
 
+    # ------------------------------------------------------------------ CSV
+    def to_csv(self, path) -> None:
+        """Write the series as a CSV file that :meth:`from_csv` reads back exactly.
+
+        The format (SI units, shear moduli)::
+
+            # pyfric PronyMaterial: generalized Maxwell series (docs/model.md section 8)
+            # equilibrium_modulus_Pa = 9795465.695157683
+            # viscosity_Pa_s = 0.0
+            relaxation_time_s,modulus_Pa
+            1.5915494309189535e-15,2561193.96839396
+            ...
+
+        ``#`` lines hold G_inf and eta_p (``key = value``), then a header
+        row and one row tau_k, G_k per arm (no row for a material without
+        arms).  Floats are written with ``repr``, which round-trips every
+        double.  The shift factor is not part of the file: pass it to
+        :meth:`from_csv` (or give it in a sweep's TOML file).  Written
+        atomically.
+        """
+        from ._files import atomic_path
+
+        lines = ["# pyfric PronyMaterial: generalized Maxwell series (docs/model.md section 8)",
+                 f"# equilibrium_modulus_Pa = {self.equilibrium_modulus!r}",
+                 f"# viscosity_Pa_s = {self.viscosity!r}",
+                 "relaxation_time_s,modulus_Pa"]
+        lines += [f"{tau!r},{g!r}" for tau, g in zip(self.relaxation_times, self.moduli)]
+        with atomic_path(path) as tmp:
+            with open(tmp, "w", encoding="utf-8") as fh:
+                fh.write("\n".join(lines) + "\n")
+
+    @classmethod
+    def from_csv(cls, path, *, shift=None) -> PronyMaterial:
+        """Read a series written by :meth:`to_csv` (the format is described there).
+
+        The ``#`` lines must give ``equilibrium_modulus_Pa``; ``viscosity_Pa_s``
+        defaults to 0.  Every other ``#`` line is a comment.  Rows are
+        ``relaxation_time_s,modulus_Pa``.  ``shift`` is attached to the
+        material.  Raises ValueError naming the file, the line and what is
+        wrong.
+        """
+        meta, rows, header = {}, [], False
+        with open(path, encoding="utf-8-sig") as fh:
+            for number, raw in enumerate(fh, start=1):
+                line = raw.strip()
+                if not line:
+                    continue
+                where = f"{path}, line {number}"
+                if line.startswith("#"):
+                    key, sep, value = line[1:].partition("=")
+                    key = key.strip()
+                    if sep and key in ("equilibrium_modulus_Pa", "viscosity_Pa_s"):
+                        try:
+                            meta[key] = float(value)
+                        except ValueError:
+                            raise ValueError(f"{where}: {key} must be a number, "
+                                             f"got {value.strip()!r}") from None
+                    continue
+                if not header:
+                    if [c.strip() for c in line.split(",")] != ["relaxation_time_s",
+                                                               "modulus_Pa"]:
+                        raise ValueError(f"{where}: expected the header "
+                                         f"'relaxation_time_s,modulus_Pa', got {line!r}")
+                    header = True
+                    continue
+                cells = line.split(",")
+                try:
+                    if len(cells) != 2:
+                        raise ValueError
+                    rows.append((float(cells[0]), float(cells[1])))
+                except ValueError:
+                    raise ValueError(f"{where}: expected two numbers "
+                                     f"'relaxation_time_s,modulus_Pa', got {line!r}") from None
+        if "equilibrium_modulus_Pa" not in meta:
+            raise ValueError(f"{path}: missing the line '# equilibrium_modulus_Pa = ...' "
+                             "(G_inf in Pa)")
+        if not header:
+            raise ValueError(f"{path}: missing the header 'relaxation_time_s,modulus_Pa'")
+        tau = [t for t, _ in rows]
+        g_k = [g for _, g in rows]
+        return cls(meta["equilibrium_modulus_Pa"], g_k, tau,
+                   viscosity=meta.get("viscosity_Pa_s", 0.0), shift=shift)
+
     # ------------------------------------------------------------------ fit
     @classmethod
     def fit(cls, frequency, storage, loss, *, modulus="shear", terms_per_decade=1, shift=None):

@@ -137,6 +137,14 @@ def _per_surface(name, convert, dim, attrs):
     return companions
 
 
+def _v_h_beside_v0(values, spec):
+    # A Prony material has no single relaxation time, so no v_h
+    # (docs/model.md section 8): v0 alone labels its velocity axis.
+    if not hasattr(spec.material, "dimensionless_velocity"):
+        return {}
+    return _per_surface("v_h", _v_h_of_v0, "v0", VH_ATTRS)(values, spec)
+
+
 VELOCITY_AXES = {
     "v_h": AxisKind(
         key="v_h", dim="v_h", **VH_ATTRS, to_si=_v0_of_v_h,
@@ -145,7 +153,7 @@ VELOCITY_AXES = {
     "velocity": AxisKind(
         key="velocity", dim="v0", **V0_ATTRS,
         to_si=lambda values, spec, i: np.asarray(values),
-        companions=_per_surface("v_h", _v_h_of_v0, "v0", VH_ATTRS),
+        companions=_v_h_beside_v0,
     ),
 }
 

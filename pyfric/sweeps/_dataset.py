@@ -10,7 +10,7 @@ that one case and a sweep read alike.
 from __future__ import annotations
 
 import warnings
-from dataclasses import asdict
+from dataclasses import fields, is_dataclass
 
 import numpy as np
 
@@ -23,14 +23,40 @@ __all__ = ["assemble", "save", "steady_state_dataset", "material_attrs"]
 
 def material_attrs(material, rms_height=None) -> dict:
     """Dataset attributes describing the material: ``material_<field>``, and
-    chi at the RMS height h (eq 65) when h is known."""
+    chi at the RMS height h (eq 65) when h is known.
+
+    netCDF attributes are numbers, strings or lists of numbers: a tuple
+    field (a Prony material's moduli and relaxation times) becomes a list,
+    a shift factor its repr (``material_shift``, "none" without one), and
+    a non-Kelvin material is named in ``material_class``; fields left out
+    of equality (a fit's report) are left out.
+    """
     out = {}
-    for name, value in asdict(material).items():
-        out[f"material_{name}"] = list(value) if isinstance(value, tuple) else value
+    for f in fields(material):
+        if not f.compare:
+            continue
+        value = getattr(material, f.name)
+        if isinstance(value, tuple):
+            value = [float(x) for x in value]
+        elif value is None or is_dataclass(value):
+            value = "none" if value is None else repr(value)
+        out[f"material_{f.name}"] = value
+    if type(material).__name__ != "Material":
+        out["material_class"] = type(material).__name__
     out["material_has_heating"] = int(material.has_heating)
-    if rms_height is not None:
+    if rms_height is not None and hasattr(material, "chi"):
         out["chi"] = material.chi(rms_height)
     return out
+
+
+def _chain_model(material) -> dict:
+    """The title's chain and the model section it follows."""
+    if type(material).__name__ == "PronyMaterial":
+        return {"chain": "generalized Maxwell (Prony) chain",
+                "model": "docs/model.md section 8 (exact periodic steady state, the fixed "
+                         "point of one pass)"}
+    return {"chain": "Kelvin chain",
+            "model": "docs/model.md section 3 (exact one-pass periodic steady state)"}
 
 
 def _mean_and_sem(a, axis):
@@ -73,8 +99,10 @@ def assemble(spec, full: dict):
     data["n_contact"] = (grid, count.astype(np.int64),
                          {"units": "1", "long_name": "realizations in contact"})
 
+    chain = _chain_model(spec.material)
     attrs = {
-        "title": "pyfric parameter sweep: steady sliding of a Kelvin chain on self-affine profiles",
+        "title": f"pyfric parameter sweep: steady sliding of a {chain['chain']} on "
+                 "self-affine profiles",
         "pyfric_version": __version__,
         **surface.attrs(),
         "realizations": spec.realizations,
@@ -84,7 +112,7 @@ def assemble(spec, full: dict):
         "velocity_axis": velocity.dim,
         **material_attrs(spec.material, surface.rms_height),
         "sweep_hash": spec.digest(),
-        "chain_model": "docs/model.md section 3 (exact one-pass periodic steady state)",
+        "chain_model": chain["model"],
     }
     return xr.Dataset(data_vars=data, coords=coords, attrs=attrs)
 
@@ -119,7 +147,8 @@ def steady_state_dataset(state, *, rms_height=None, rms_slope=None, material=Non
     d = np.asarray(state.indentation, dtype=np.float64)
     v0 = np.asarray(state.velocity, dtype=np.float64)
     coords = {d_kind.dim: d_kind.coordinate(d), v_kind.dim: v_kind.coordinate(v0)}
-    attrs = {"title": "pyfric steady state: steady sliding of a Kelvin chain on one profile",
+    chain = _chain_model(material)
+    attrs = {"title": f"pyfric steady state: steady sliding of a {chain['chain']} on one profile",
              "pyfric_version": __version__, "n": state.n_sites, "dx": state.dx,
              "heating": state.heating}
     h = gradz = None
@@ -132,10 +161,12 @@ def steady_state_dataset(state, *, rms_height=None, rms_slope=None, material=Non
         coords["gradz"] = ((), gradz, {"units": "1", "long_name": "RMS slope gradz (eq 14)"})
     if material is not None:
         from ..contact import _check_material
+        from ..prony import PronyMaterial
 
-        material = _check_material(material)
+        if not isinstance(material, PronyMaterial):  # no single time: no v_h
+            material = _check_material(material)
         attrs.update(material_attrs(material, h))
-        if h is not None and gradz is not None:
+        if h is not None and gradz is not None and not isinstance(material, PronyMaterial):
             coords["v_h"] = (v_kind.dim, material.dimensionless_velocity(v0, h, gradz),
                              dict(VH_ATTRS))
     outputs = {**OUTPUTS, **(HEATED_OUTPUTS if state.heating != "none" else {})}

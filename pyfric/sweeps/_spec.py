@@ -51,15 +51,33 @@ def _hex_value(value):
     return str(value)
 
 
+def _canonical_value(value):
+    """A field's value: floats as exact hex strings, tuples element by element,
+    a nested dataclass (a Prony material's shift factor) as its own fields."""
+    if is_dataclass(value) and not isinstance(value, type):
+        return {**_canonical_fields(value), "class": type(value).__qualname__}
+    return _hex_value(value)
+
+
+def _canonical_fields(obj) -> dict:
+    # Fields left out of equality (PronyMaterial.fit_report) do not change
+    # the results and are left out of the hash too.
+    return {f.name: _canonical_value(getattr(obj, f.name)) for f in fields(obj) if f.compare}
+
+
 def canonical_material(material) -> dict:
     """Every field of a material dataclass, floats as exact hex strings.
 
-    A material class other than :class:`pyfric.Material` also records its
-    class name, so two models with the same numbers never share a hash.
+    Tuples (a Prony material's moduli and relaxation times) are hashed
+    element by element and a nested dataclass (its shift factor) by its
+    own fields and class; fields excluded from equality (``fit_report``)
+    are left out.  A material class other than :class:`pyfric.Material`
+    also records its class name, so two models with the same numbers never
+    share a hash.
     """
     if not is_dataclass(material):
         raise ValueError(f"material must be a dataclass, got {type(material).__name__}")
-    out = {f.name: _hex_value(getattr(material, f.name)) for f in fields(material)}
+    out = _canonical_fields(material)
     from ..material import Material
 
     if type(material) is not Material:
@@ -151,20 +169,40 @@ def _self_affine(hurst, n, length, rms_height) -> SelfAffineSurface:
 def make_spec(*, surface, loads: dict, velocities: dict, material, heating,
               realizations, seed) -> Spec:
     """Validate everything; ``loads`` / ``velocities``: axis key -> values or None."""
-    from ..contact import _check_heating, _check_material
-
-    material = _check_material(material)
+    material, heating = _check_sweep_material(material, heating)
     load_axis, load_values = pick_axis(LOAD_AXES, loads, "load")
     velocity_axis, velocity_values = pick_axis(VELOCITY_AXES, velocities, "velocity")
     realizations = _v.integer("realizations", realizations, minimum=1)
+    if velocity_axis == "v_h" and not hasattr(material, "dimensionless_velocity"):
+        raise ValueError(
+            f"v_h needs a single relaxation time (vH = eta0 v0 gradz/(G h)), which a "
+            f"{type(material).__name__} does not have: give velocity= in m/s "
+            "(docs/model.md section 8)")
     if velocity_axis == "v_h" and material.viscosity == 0.0:
         raise ValueError("material.viscosity must be > 0 for dimensionless velocities v_h")
     return Spec(
         surface=surface, load_axis=load_axis, load_values=tuple(load_values.tolist()),
         velocity_axis=velocity_axis, velocity_values=tuple(velocity_values.tolist()),
-        material=material, heating=_check_heating(heating, material),
+        material=material, heating=heating,
         realizations=realizations, seed=_seed_value(seed),
     )
+
+
+def _check_sweep_material(material, heating):
+    """(material, heating mode) of a sweep: a Material, or a PronyMaterial
+    (docs/model.md section 8), whose flash heating is not modelled (a
+    ``heating`` mode is refused, not ignored) and which needs G_inf > 0 on
+    the sweep's periodic profiles."""
+    from ..contact import _check_heating, _check_material
+    from ..prony import PronyMaterial
+
+    if isinstance(material, PronyMaterial):
+        from ..prony_contact import _check
+
+        _check(material, heating, True)
+        return material, "none"
+    material = _check_material(material)
+    return material, _check_heating(heating, material)
 
 
 def _make_spec(hurst, dbar, indentation, v_h, velocity, material, heating, n,

@@ -9,7 +9,7 @@ The schema has three parts, each extended in one place:
   :mod:`pyfric.sweeps._axes` (their bounds are the allowed ranges), of
   which exactly one load and one velocity axis must be given;
 * tables (:data:`TABLES`): ``[material]``, read by
-  :func:`material_from_table`.  A new table (e.g. ``[surface]``) is one
+  :func:`material_from_table` (a Kelvin or a Prony material).  A new table (e.g. ``[surface]``) is one
   more entry: a function ``(table, where) -> (keyword, value)`` of
   :func:`pyfric.sweep`.
 
@@ -129,20 +129,154 @@ def check_value(where, key, value, spec: Field):
     return values if spec.kind == "reals" else values[0]
 
 
-def material_from_table(table, where) -> tuple:
+#: ``[material]`` keys of a generalized Maxwell (Prony) material (docs/model.md section 8).
+PRONY_KEYS = {
+    "equilibrium_modulus": Field("real", ">= 0 (Pa)", 0.0),
+    "moduli": Field("reals", ">= 0 (Pa), a list (may be empty)", 0.0),
+    "relaxation_times": Field("reals", "> 0 (s), as many as moduli", 0.0, low_open=True),
+    "viscosity": Field("real", ">= 0 (Pa s)", 0.0),
+}
+
+#: The shift factor table of a Prony material: kind -> its keys.
+SHIFT_KINDS = {
+    "wlf": {"c1": Field("real", "> 0", 0.0, low_open=True),
+            "c2": Field("real", "> 0 (K)", 0.0, low_open=True),
+            "reference_temperature": Field("real", "> 0 (K)", 0.0, low_open=True)},
+    "arrhenius": {"activation_energy": Field("real", "> 0 (J/mol)", 0.0, low_open=True),
+                  "reference_temperature": Field("real", "> 0 (K)", 0.0, low_open=True)},
+    "tabulated": {"temperature": Field("reals", "> 0 (K), at least two", 0.0, low_open=True),
+                  "log10_aT": Field("reals", "as many as temperature", None)},
+}
+
+#: Keys that make ``[material]`` a Prony material; with either, these may follow.
+PRONY_TABLE_KEYS = ("prony", "prony_csv", "shift", "temperature")
+
+
+def _sub_table(table, name, keys, where):
+    """The validated values of an inline table ``material.<name>`` against ``keys``."""
+    if not isinstance(table, dict):
+        raise ValueError(f"{where}material.{name}: expected a table {{key = value, ...}}, "
+                         f"got {table!r}")
+    unknown = sorted(set(table) - set(keys))
+    if unknown:
+        raise ValueError(f"{where}unknown key 'material.{name}.{unknown[0]}'; allowed keys: "
+                         + ", ".join(f"material.{name}.{k}" for k in keys))
+    out = {}
+    for key, value in table.items():
+        spec = keys[key]
+        if spec.kind == "reals" and value == []:  # an empty list: no arms
+            out[key] = []
+            continue
+        out[key] = check_value(f"{where}material.{name}.", key, value, spec)
+    return out
+
+
+def _shift_from_table(table, where):
+    from ..shift import WLF, Arrhenius, TabulatedShift
+
+    kinds = ", ".join(f"'{k}'" for k in SHIFT_KINDS)
+    if not isinstance(table, dict) or table.get("kind") not in SHIFT_KINDS:
+        raise ValueError(f"{where}material.shift: expected a table with kind = one of {kinds} "
+                         f"and its keys, got {table!r}")
+    kind = table["kind"]
+    keys = SHIFT_KINDS[kind]
+    values = _sub_table({k: v for k, v in table.items() if k != "kind"}, "shift", keys, where)
+    missing = sorted(set(keys) - set(values))
+    if missing:
+        raise ValueError(f"{where}material.shift: kind = '{kind}' needs "
+                         + ", ".join(f"material.shift.{k}" for k in missing))
+    try:
+        if kind == "wlf":
+            return WLF(**values)
+        if kind == "arrhenius":
+            return Arrhenius(**values)
+        return TabulatedShift(values["temperature"], values["log10_aT"])
+    except ValueError as exc:
+        raise ValueError(f"{where}material.shift: {exc}") from None
+
+
+def prony_from_table(table, where, folder):
+    """A :class:`pyfric.PronyMaterial` from ``[material]`` (see :func:`material_from_table`)."""
+    from ..prony import PronyMaterial
+
+    unknown = sorted(set(table) - set(PRONY_TABLE_KEYS))
+    if unknown:
+        raise ValueError(f"{where}unknown key 'material.{unknown[0]}' for a Prony material; "
+                         "allowed keys: " + ", ".join(f"material.{k}" for k in PRONY_TABLE_KEYS))
+    if ("prony" in table) == ("prony_csv" in table):
+        raise ValueError(f"{where}material: give exactly one of material.prony (a table) and "
+                         "material.prony_csv (a file written by PronyMaterial.to_csv)")
+    shift = _shift_from_table(table["shift"], where) if "shift" in table else None
+    if "prony" in table:
+        values = _sub_table(table["prony"], "prony", PRONY_KEYS, where)
+        missing = sorted({"equilibrium_modulus", "moduli", "relaxation_times"} - set(values))
+        if missing:
+            raise ValueError(f"{where}material.prony: missing key(s) "
+                             + ", ".join(f"material.prony.{k}" for k in missing))
+        try:
+            material = PronyMaterial(values["equilibrium_modulus"], values["moduli"],
+                                     values["relaxation_times"],
+                                     viscosity=values.get("viscosity", 0.0), shift=shift)
+        except ValueError as exc:
+            raise ValueError(f"{where}material.prony: {exc}") from None
+    else:
+        name = table["prony_csv"]
+        if not isinstance(name, str) or not name:
+            raise ValueError(f"{where}material.prony_csv: expected a file name (relative to "
+                             f"the TOML file's folder), got {name!r}")
+        path = Path(name) if Path(name).is_absolute() or folder is None else Path(folder) / name
+        if not path.is_file():
+            raise ValueError(f"{where}material.prony_csv: no such file {str(path)!r}")
+        try:
+            material = PronyMaterial.from_csv(path, shift=shift)
+        except ValueError as exc:
+            raise ValueError(f"{where}material.prony_csv: {exc}") from None
+    if "temperature" in table:
+        temperature = check_value(f"{where}material.", "temperature", table["temperature"],
+                                  Field("real", "> 0 (K)", 0.0, low_open=True))
+        if shift is None:
+            raise ValueError(f"{where}material.temperature needs material.shift (the shift "
+                             "factor a_T of the relaxation times)")
+        try:
+            material = material.at_temperature(temperature)
+        except ValueError as exc:
+            raise ValueError(f"{where}material.temperature: {exc}") from None
+    return material
+
+
+def material_from_table(table, where, folder=None) -> tuple:
     """``[material]``: the keyword ``material`` of :func:`pyfric.sweep`.
 
-    Keys :data:`MATERIAL_KEYS`; ``shear_modulus`` and ``viscosity`` are
-    required.  Another material model (e.g. a Prony series, docs/model.md
-    section 8) is read here, chosen by its own keys.
+    A Kelvin material: keys :data:`MATERIAL_KEYS`; ``shear_modulus`` and
+    ``viscosity`` are required.  A generalized Maxwell (Prony) material
+    (docs/model.md section 8), chosen by its own keys:
+
+    * ``prony = {equilibrium_modulus = ..., moduli = [...],
+      relaxation_times = [...], viscosity = ...}`` (Pa, s, Pa s; viscosity
+      optional), or ``prony_csv = "file.csv"``, a file written by
+      :meth:`pyfric.PronyMaterial.to_csv`, relative to the TOML file's
+      folder (``folder``);
+    * optionally ``shift = {kind = "wlf", c1 = ..., c2 = ...,
+      reference_temperature = ...}`` (or ``kind = "arrhenius"`` with
+      ``activation_energy`` in J/mol, or ``kind = "tabulated"`` with
+      ``temperature = [...]`` in K and ``log10_aT = [...]``);
+    * optionally ``temperature`` (K, needs ``shift``): the sweep runs
+      ``material.at_temperature(temperature)``.
+
+    The sweep's checkpoint hash holds every number of the material read
+    (the file's contents, as exact doubles).
     """
     if not isinstance(table, dict):
         raise ValueError(f"{where}material: expected a table [material]")
+    if any(key in table for key in PRONY_TABLE_KEYS):
+        return "material", prony_from_table(table, where, folder)
     values = {}
     for key, value in table.items():
         if key not in MATERIAL_KEYS:
             raise ValueError(f"{where}unknown key 'material.{key}'; allowed keys: "
-                             + ", ".join(f"material.{k}" for k in sorted(MATERIAL_KEYS)))
+                             + ", ".join(f"material.{k}" for k in sorted(MATERIAL_KEYS))
+                             + " (a Kelvin material), or " + ", ".join(
+                                 f"material.{k}" for k in PRONY_TABLE_KEYS) + " (a Prony one)")
         values[key] = check_value(f"{where}material.", key, value, MATERIAL_KEYS[key])
     missing = {"shear_modulus", "viscosity"} - set(values)
     if missing:
@@ -153,6 +287,9 @@ def material_from_table(table, where) -> tuple:
 
 #: Tables of the file: name -> function (table, where) -> (sweep keyword, value).
 TABLES = {"material": material_from_table}
+#: Tables whose function also takes ``folder=``, the TOML file's folder
+#: (their file names are relative to it).
+FOLDER_TABLES = {"material"}
 
 
 def load_config(path) -> dict:
@@ -165,7 +302,9 @@ def load_config(path) -> dict:
     ``realizations``, ``seed``, ``heating`` ("carried", "ambient", "none"),
     ``chunk_size``, ``workers`` and a ``[material]`` table with
     ``shear_modulus``, ``viscosity``, ``conductivity`` (or "inf"),
-    ``alpha``, ``ambient_temperature`` (default: the paper's material).
+    ``alpha``, ``ambient_temperature`` (default: the paper's material), or
+    a Prony material (``prony`` or ``prony_csv``, ``shift``,
+    ``temperature``; :func:`material_from_table`).
 
     Raises ValueError naming the key and the allowed range.
     """
@@ -182,7 +321,8 @@ def load_config(path) -> dict:
     out = {}
     for key, value in raw.items():
         if key in TABLES:
-            name, parsed = TABLES[key](value, where)
+            extra = {"folder": path.parent} if key in FOLDER_TABLES else {}
+            name, parsed = TABLES[key](value, where, **extra)
             out[name] = parsed
         elif key in fields:
             out[key] = check_value(where, key, value, fields[key])
