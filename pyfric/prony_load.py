@@ -37,10 +37,10 @@ import numpy as np
 
 from . import _validate as _v
 from . import prony_contact
-from .contact import SteadyState, _check_profile, _grid_axis
+from .contact import SteadyState, _check_profile, _grid_axis, _indentation_axis
 from .load import _MAX_EVALUATIONS, _STEPS_PER_HALVING, elastic_indentation
 
-__all__ = ["steady_state_at_load"]
+__all__ = ["steady_state_at_load", "steady_state_or_nan"]
 
 #: SteadyState fields of every evaluation (the temperature fields are 0).
 _FIELDS = ("normal_force", "tangential_force", "mu", "contact_count", "contact_rms_slope",
@@ -113,6 +113,36 @@ def steady_state_at_load(profile, dx, normal_force, velocity, material, *, perio
         control="load", requested_normal_force=load, load_attained=shaped(attained),
         iterations=shaped(evaluations), **{name: shaped(a) for name, a in fields.items()},
     )
+
+
+def steady_state_or_nan(profile, dx, indentation, velocity, material, *,
+                        periodic=True) -> SteadyState:
+    """:func:`pyfric.prony_contact.steady_state`, with NaN where one pass has no fixed point.
+
+    :func:`pyfric.contact.steady_state` refuses a whole grid when one of
+    its (d, v0) has no periodic steady state (an interval of d a few 1e-4 h
+    wide, docs/model.md section 6).  A sweep must not lose its other cases
+    to it: here every field of such a case is NaN, ``contact_count``
+    included (so it is a float array; elsewhere it counts sites, and NaN
+    tells "no steady state" apart from "no contact", which has count 0).
+    The other cases are those of ``steady_state``, to the bit.
+    """
+    z0, dx = _check_profile(profile, dx)
+    d = _indentation_axis("indentation", indentation)
+    v = _grid_axis("velocity", velocity)
+    try:
+        return prony_contact.steady_state(z0, dx, d, v, material, periodic=periodic)
+    except RuntimeError as exc:
+        if not _no_steady_state(exc):
+            raise
+    # lanes in column order: lane a + nd*b is (d[a], v[b])
+    out = _evaluate(z0, dx, periodic, material, np.tile(d, v.size), v,
+                    np.repeat(np.arange(v.size), d.size))
+    missing = np.isnan(out["normal_force"])
+    out["contact_count"] = np.where(missing, np.nan, out["contact_count"])
+    fields = {name: a.reshape((d.size, v.size), order="F") for name, a in out.items()}
+    return SteadyState(indentation=d, velocity=v, heating="none", n_sites=z0.size, dx=dx,
+                       **fields)
 
 
 def _no_steady_state(exc) -> bool:

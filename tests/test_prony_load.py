@@ -234,3 +234,31 @@ def test_bad_input(kwargs, name, monkeypatch):
         contact.steady_state_at_load(args.pop("profile"), args.pop("dx"),
                                      args.pop("normal_force"), args.pop("velocity"),
                                      args.pop("material"), **args)
+
+
+def test_steady_state_or_nan_keeps_every_other_case():
+    """A grid across a hole (the sweep's solver): NaN in every field where
+    one pass has no fixed point, elsewhere steady_state to the bit."""
+    from pyfric.prony_load import steady_state_or_nan
+
+    mat = PronyMaterial(1e6, [3e6, 2e7, 1e8], [1e-2, 1e-4, 1e-6])
+    z0 = surface.self_affine(N, N * DX, H, 0.7, realizations=1, seed=2)[0]
+    d = z0.min() + np.linspace(0.104, 0.106, 21) * H
+    v = [1e-3, 1.0]
+    grid = steady_state_or_nan(z0, DX, d, v, mat)
+    missing = np.isnan(grid.normal_force)
+    assert 0 < missing.sum() < d.size and not missing[:, 0].any()
+    for name in ("mu", "contact_count", "contact_rms_slope", "tangential_force"):
+        np.testing.assert_array_equal(np.isnan(getattr(grid, name)), missing)
+    for i in range(d.size):
+        for j in range(2):
+            if missing[i, j]:
+                with pytest.raises(RuntimeError, match="did not converge"):
+                    contact.steady_state(z0, DX, d[i], v[j], mat)
+            else:
+                one = contact.steady_state(z0, DX, d[i], v[j], mat)
+                assert one.normal_force[0, 0] == grid.normal_force[i, j]
+                assert one.contact_count[0, 0] == grid.contact_count[i, j]
+    # without a hole it is steady_state itself
+    plain = steady_state_or_nan(z0, DX, d[:3], v, mat)
+    assert plain.contact_count.dtype.kind == "i"

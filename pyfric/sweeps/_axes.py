@@ -86,7 +86,11 @@ class LoadAxis(AxisKind):
 
 def _solve_at_indentation(profile, dx, indentation, velocity, material, heating):
     from ..contact import steady_state
+    from ..prony import PronyMaterial
 
+    if isinstance(material, PronyMaterial):  # NaN where no periodic steady state exists
+        from ..prony_load import steady_state_or_nan
+        return steady_state_or_nan(profile, dx, indentation, velocity, material)
     return steady_state(profile, dx, indentation, velocity, material, heating=heating)
 
 
