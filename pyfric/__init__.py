@@ -30,11 +30,12 @@ thermal
 sweeps
     :func:`sweep`: labelled, resumable, parallel parameter sweeps
     (xarray Dataset, netCDF).
-prony, shift, prony_contact
+prony, shift, prony_contact, prony_load
     A real rubber (docs/model.md section 8): :class:`PronyMaterial`, the
     generalized Maxwell elastomer and its fit to a DMA master curve; the
     shift factors :class:`WLF`, :class:`Arrhenius`, :class:`TabulatedShift`;
-    its exact periodic steady state (through :mod:`contact`).
+    its exact periodic steady state and its load control (through
+    :mod:`contact`).
 datasets
     Measured data shipped with pyfric (a DMA master curve, shift factors).
 """

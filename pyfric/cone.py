@@ -7,6 +7,22 @@ at z0 = 0, so d <= 0 is no contact (zero forces, NaN friction).  Load
 control (docs/model.md section 6): :func:`indentation_at_load` inverts eqs
 41/44 in closed form, :func:`simulate_at_load` runs the chain at given
 normal forces.
+
+A cone of a generalized Maxwell (Prony) material (docs/model.md section 8):
+vc, eqs 39-46 and :func:`simulate` rest on the single relaxation time
+eta/G of the Kelvin element, so they take a :class:`pyfric.Material` only.
+A Prony material has many; its cone is a single asperity at physical
+speeds, :func:`profile` with ``periodic=False``::
+
+    z0, dx = cone.profile(c, d, 20_001)
+    res = contact.steady_state(z0, dx, d, v0, prony_material, periodic=False)
+    mu_over_c = res.mu / c
+    at_load = contact.steady_state_at_load(z0, dx, loads, v0, prony_material,
+                                           periodic=False)
+
+The domain of :func:`profile`, 1.05 d/c either side of the tip, contains
+the contact of any material (material that has left the cone carries no
+force).  A Maxwell liquid (equilibrium_modulus 0) is allowed here.
 """
 
 from __future__ import annotations
@@ -132,6 +148,9 @@ def simulate(vc, material, *, slope=0.1, indentation=1e-6, n_sites=20_001, heati
     vc : float or array_like
         c v0 eta0 / (G d), >= 0.
     material : Material
+        The Kelvin element (vc needs its single relaxation time).  For a
+        :class:`pyfric.PronyMaterial` see the module notes (``profile`` and
+        ``contact.steady_state(..., periodic=False)``).
     slope : float
         Cone slope c (> 0).
     indentation : float
@@ -150,8 +169,7 @@ def simulate(vc, material, *, slope=0.1, indentation=1e-6, n_sites=20_001, heati
     ndarray
         mu/c for each vc (NaN where there is no contact).
     """
-    if not isinstance(material, Material):
-        raise ValueError(f"material must be a pyfric.Material, got {type(material).__name__}")
+    material = _check_cone_material(material)
     vc_arr = np.atleast_1d(np.asarray(vc, dtype=float))
     if np.any(~(vc_arr >= 0)) or np.any(~np.isfinite(vc_arr)):
         raise ValueError("vc must be finite and >= 0")
@@ -219,5 +237,9 @@ def simulate_at_load(normal_force, velocity, material, *, slope=0.1, n_sites=20_
 
 def _check_cone_material(material):
     if not isinstance(material, Material):
-        raise ValueError(f"material must be a pyfric.Material, got {type(material).__name__}")
+        hint = (": vc needs a single relaxation time; a cone of a PronyMaterial is "
+                "cone.profile with contact.steady_state(..., periodic=False) (see pyfric.cone)"
+                if type(material).__name__ == "PronyMaterial" else "")
+        raise ValueError(f"material must be a pyfric.Material, got "
+                         f"{type(material).__name__}{hint}")
     return material

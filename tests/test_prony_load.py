@@ -262,3 +262,10 @@ def test_steady_state_or_nan_keeps_every_other_case():
     # without a hole it is steady_state itself
     plain = steady_state_or_nan(z0, DX, d[:3], v, mat)
     assert plain.contact_count.dtype.kind == "i"
+
+
+def test_cone_simulate_refuses_a_prony_material_and_says_what_to_do():
+    with pytest.raises(ValueError, match="periodic=False"):
+        cone.simulate(0.5, MAT)
+    with pytest.raises(ValueError, match="single relaxation time"):
+        cone.simulate_at_load(1e-3, 1e-3, MAT)
