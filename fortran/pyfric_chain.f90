@@ -25,9 +25,11 @@
 !>     velocity only, so each lane carries its own pair and all isothermal
 !>     lanes form one list, swept LANE_BLOCK at a time with the block's
 !>     state in registers (sweep_isothermal).
-!>   - Heated: the rates depend on the site as well, so one sweep carries
-!>     one velocity and its lanes (sweep_lanes), after one computation of
-!>     that velocity's per-site rates.
+!>   - Heated: the rates depend on the site as well.  A velocity's
+!>     per-site rates are computed once (site_rates) and its lanes go in
+!>     vectors of HEATED_VECTOR that share those rates; HEATED_GROUPS
+!>     vectors, of the same or of neighbouring velocities, are swept at a
+!>     time with their state in registers (sweep_heated).
 !> Every lane runs the same arithmetic whatever its neighbours, so a case
 !> gives the same bits alone or in any grid.
 !>
@@ -64,6 +66,15 @@ module pyfric_chain
     ! benchmark grid: 16 lanes 0.29 ns, 24 0.28, 32 0.27 per site update,
     ! 8 lanes 2.1 (latency-bound).
     integer, parameter :: LANE_BLOCK = 32
+    ! Heated lanes (sweep_heated): a velocity's lanes in vectors of
+    ! HEATED_VECTOR (one AVX-512 register per quantity; the lanes of a
+    ! vector share their velocity's per-site rates), HEATED_GROUPS vectors
+    ! per sweep.  A lane carries eight quantities, so three vectors fill
+    ! the 32 registers; two or three are enough to hide the latency of a
+    ! site (measured on the Fig 14 grid: 2 and 3 alike, 4 spills).  Any
+    ! vector width gives the same numbers; only the speed differs.
+    integer, parameter :: HEATED_VECTOR = 8
+    integer, parameter :: HEATED_GROUPS = 3
 
     ! The drivers behind pyfric._kernels; everything else is their detail.
     public :: steady_lanes, steady_profile
@@ -243,46 +254,102 @@ contains
         end do
     end subroutine sweep_isothermal
 
-    !> Heated steady state for one velocity and nd indentations (lanes).
+    !> Heated steady state of HEATED_GROUPS vectors of HEATED_VECTOR lanes:
+    !> lane (l, k) has indentation d(l, k) and starts from compression w0
+    !> and decay factor ec0 (start_state); the lanes of vector k share one
+    !> velocity, whose per-site rates are column slot(k) of ratio, decay
+    !> and xi (tau/dt, the decay factor a contact hands on, and xi at each
+    !> visited site; site_rates).  n must be even: an odd profile gets a
+    !> site appended that no lane touches (z = huge), whose free step
+    !> changes only the final compression, which is not an output.
+    !> Outputs per lane: ps, pxs, nc, s2 as sweep_block; xs and xm = sum
+    !> and max of xi over contact sites.
     !>
-    !> zs, ss: profile and slopes in visiting order; ratio(i), xi(i): tau/dt
-    !> and the dimensionless temperature rise at the i-th visited site when
-    !> it is in contact; decay(i): the decay factor a lane takes from a
-    !> contact there; decay0: that of material that has not touched
-    !> (ambient viscosity).
-    !> Outputs per lane: ps, pxs, nc, s2 as sweep_block; xisum and ximax =
-    !> sum and max of xi over contact sites.
-    pure subroutine sweep_lanes(n, zs, ss, periodic, nd, d, ratio, decay, xi, &
-                                decay0, ps, pxs, nc, s2, xisum, ximax)
-        integer, intent(in) :: n, nd
-        real(dp), intent(in) :: zs(n), ss(n), d(nd)
-        real(dp), intent(in) :: ratio(n), decay(n), xi(n), decay0
-        logical, intent(in) :: periodic
-        real(dp), intent(out) :: ps(nd), pxs(nd), nc(nd), s2(nd)
-        real(dp), intent(out) :: xisum(nd), ximax(nd)
-        real(dp) :: w(nd), ec(nd), p, c
-        integer :: step, l
+    !> This is kelvin_step, written so that gfortran 12 keeps the 8 x 3
+    !> vectors of lane state in registers with masked adds: a statement
+    !> x = merge(y, x, m) (a value kept where the lane is free) becomes a
+    !> masked store to memory with a branch on an empty mask, so every
+    !> quantity is updated from one copy of the state into the other
+    !> (a -> b at odd sites, b -> a at even ones) and the loop body appears
+    !> twice.  Each quantity is that of kelvin_step to the bit: a sum that
+    !> keeps its value where the lane is free is the sum that adds 0
+    !> there, since the sums are never -0.  Fixed sizes, as in sweep_block;
+    !> the lanes of a vector share their velocity's rates, read once per
+    !> site.
+    pure subroutine sweep_heated(n, zs, ss, d, w0, ec0, nslot, slot, ratio, decay, xi, &
+                                 ps, pxs, nc, s2, xs, xm)
+        integer, intent(in) :: n, nslot, slot(HEATED_GROUPS)
+        real(dp), intent(in) :: zs(n), ss(n)
+        real(dp), intent(in), dimension(HEATED_VECTOR, HEATED_GROUPS) :: d, w0, ec0
+        real(dp), intent(in), dimension(n, nslot) :: ratio, decay, xi
+        real(dp), intent(out), dimension(HEATED_VECTOR, HEATED_GROUPS) :: ps, pxs, nc, s2, &
+                                                                             xs, xm
+        real(dp), dimension(HEATED_VECTOR, HEATED_GROUPS) :: aw, ae, aps, apx, anc, as2, axs, &
+                                                              axm, bw, be, bps, bpx, bnc, &
+                                                              bs2, bxs, bxm
+        real(dp) :: g, wf, p, si, si2, r, de, x
+        logical :: m
+        integer :: step, l, k
 
-        ps = 0.0_dp
-        pxs = 0.0_dp
-        nc = 0.0_dp
-        s2 = 0.0_dp
-        xisum = 0.0_dp
-        ximax = 0.0_dp
-        call start_state(periodic, d - zs(n), decay(n), decay0, w, ec)
-        do step = 1, n
-            do l = 1, nd
-                call kelvin_step(d(l) - zs(step), ratio(step), decay(step), &
-                                 w(l), ec(l), p, c)
-                ps(l) = ps(l) + p
-                pxs(l) = pxs(l) + p * ss(step)
-                nc(l) = nc(l) + c
-                s2(l) = s2(l) + c * (ss(step) * ss(step))
-                xisum(l) = xisum(l) + c * xi(step)
-                ximax(l) = max(ximax(l), c * xi(step))
+        aw = w0
+        ae = ec0
+        aps = 0.0_dp
+        apx = 0.0_dp
+        anc = 0.0_dp
+        as2 = 0.0_dp
+        axs = 0.0_dp
+        axm = 0.0_dp
+        do step = 1, n - 1, 2
+            si = ss(step)
+            si2 = si * si
+            do k = 1, HEATED_GROUPS
+                r = ratio(step, slot(k))
+                de = decay(step, slot(k))
+                x = xi(step, slot(k))
+                do l = 1, HEATED_VECTOR
+                    g = d(l, k) - zs(step)
+                    wf = aw(l, k) * ae(l, k)
+                    m = g > wf
+                    p = max(g + r * (g - aw(l, k)), 0.0_dp)
+                    bw(l, k) = merge(g, wf, m)
+                    be(l, k) = merge(de, ae(l, k), m)
+                    bps(l, k) = merge(aps(l, k) + p, aps(l, k), m)
+                    bpx(l, k) = merge(apx(l, k) + p * si, apx(l, k), m)
+                    bnc(l, k) = merge(anc(l, k) + 1.0_dp, anc(l, k), m)
+                    bs2(l, k) = merge(as2(l, k) + si2, as2(l, k), m)
+                    bxs(l, k) = merge(axs(l, k) + x, axs(l, k), m)
+                    bxm(l, k) = merge(max(axm(l, k), x), axm(l, k), m)
+                end do
+            end do
+            si = ss(step + 1)
+            si2 = si * si
+            do k = 1, HEATED_GROUPS
+                r = ratio(step + 1, slot(k))
+                de = decay(step + 1, slot(k))
+                x = xi(step + 1, slot(k))
+                do l = 1, HEATED_VECTOR
+                    g = d(l, k) - zs(step + 1)
+                    wf = bw(l, k) * be(l, k)
+                    m = g > wf
+                    p = max(g + r * (g - bw(l, k)), 0.0_dp)
+                    aw(l, k) = merge(g, wf, m)
+                    ae(l, k) = merge(de, be(l, k), m)
+                    aps(l, k) = merge(bps(l, k) + p, bps(l, k), m)
+                    apx(l, k) = merge(bpx(l, k) + p * si, bpx(l, k), m)
+                    anc(l, k) = merge(bnc(l, k) + 1.0_dp, bnc(l, k), m)
+                    as2(l, k) = merge(bs2(l, k) + si2, bs2(l, k), m)
+                    axs(l, k) = merge(bxs(l, k) + x, bxs(l, k), m)
+                    axm(l, k) = merge(max(bxm(l, k), x), bxm(l, k), m)
+                end do
             end do
         end do
-    end subroutine sweep_lanes
+        ps = aps
+        pxs = apx
+        nc = anc
+        s2 = as2
+        xs = axs
+        xm = axm
+    end subroutine sweep_heated
 
     !> One case (indentation d), keeping the state of every site, all in
     !> visiting order: compression w(i) (the deformed surface is d - w
@@ -396,9 +463,11 @@ contains
     !> The lanes are grouped by velocity (group_lanes): velocities whose
     !> rates are isothermal send all their lanes into one list for
     !> sweep_isothermal; a heated velocity computes its per-site rates once
-    !> (site_rates, the consistency solves) and sweeps its own lanes
-    !> (sweep_lanes).  A lane's result depends only on its own (d, v), so
-    !> it is the same bits in any set of lanes and in any order.
+    !> (site_rates, the consistency solves) into a ring of HEATED_GROUPS
+    !> columns and queues its lanes as vectors for sweep_heated, which runs
+    !> whenever HEATED_GROUPS vectors wait.  A lane's result depends only
+    !> on its own (d, v), so it is the same bits in any set of lanes and in
+    !> any order.
     subroutine steady_lanes(n, z0, dx, periodic, nv, v, nl, d, lane_v, &
                             shear_modulus, viscosity, heat_coef, ambient, &
                             fn, fxs, nc, s2, xisum, ximax, status)
@@ -409,13 +478,23 @@ contains
         real(dp), intent(out) :: fn(nl), fxs(nl), nc(nl), s2(nl)
         real(dp), intent(out) :: xisum(nl), ximax(nl)
         integer, intent(out) :: status
-        real(dp) :: slope(n), zs(n), ss(n), ratio(n), decay(n), xi(n)
+        ! Visiting order, padded to an even length for sweep_heated.
+        real(dp) :: slope(n), zs(n + mod(n, 2)), ss(n + mod(n, 2))
+        ! Per-site rates of the last HEATED_GROUPS heated velocities (a
+        ! ring: a sweep never spans more velocities than it has vectors).
+        real(dp), dimension(n + mod(n, 2), HEATED_GROUPS) :: ring_ratio, ring_decay, ring_xi
         real(dp) :: r0, decay0
         ! The isothermal list: its lanes' indentations and rates, the lane
         ! each entry stands for, and the sweep's outputs.
         real(dp) :: ld(nl), lr(nl), le(nl), lps(nl), lpxs(nl), lnc(nl), ls2(nl)
         integer :: iso_lane(nl)
-        integer :: order(n), first(nv + 1), by_velocity(nl), niso, j, m
+        ! Heated vectors waiting for a sweep: their lanes (a partial vector
+        ! repeats its first lane), how many are real, ring slot, decay0.
+        integer :: wait_lane(HEATED_VECTOR, HEATED_GROUPS), wait_real(HEATED_GROUPS)
+        integer :: wait_slot(HEATED_GROUPS)
+        real(dp) :: wait_decay0(HEATED_GROUPS)
+        integer :: order(n), first(nv + 1), by_velocity(nl), niso, nwait, nheated
+        integer :: n2, j, m, s, c, k
         logical :: heated
 
         fn = 0.0_dp
@@ -440,11 +519,22 @@ contains
             call ieee_set_underflow_mode(gradual=.false.)
         call forward_slopes(n, z0, dx, periodic, slope)
         call sweep_order(n, z0, periodic, order)
-        zs = z0(order)
-        ss = slope(order)
+        n2 = n + mod(n, 2)
+        zs(1:n) = z0(order)
+        ss(1:n) = slope(order)
+        if (n2 > n) then
+            ! the site no lane touches (see sweep_heated)
+            zs(n2) = huge(1.0_dp)
+            ss(n2) = 0.0_dp
+            ring_ratio(n2, :) = 0.0_dp
+            ring_decay(n2, :) = 0.0_dp
+            ring_xi(n2, :) = 0.0_dp
+        end if
         call group_lanes(nv, nl, lane_v, first, by_velocity)
 
         niso = 0
+        nwait = 0
+        nheated = 0
         do j = 1, nv
             m = first(j + 1) - first(j)
             if (m == 0) cycle
@@ -459,11 +549,23 @@ contains
             ! Only a heated velocity needs rates per site; skipping them
             ! otherwise keeps the cost of a velocity O(lanes), not O(n).
             heated = .false.
+            s = mod(nheated, HEATED_GROUPS) + 1
             if (heat_coef > 0.0_dp .and. v(j) > 0.0_dp) &
-                call site_rates(n, ss, v(j), dx, shear_modulus, viscosity, &
-                                heat_coef, ambient, ratio, decay, xi, decay0, heated)
+                call site_rates(n, ss(1:n), v(j), dx, shear_modulus, viscosity, &
+                                heat_coef, ambient, ring_ratio(1:n, s), &
+                                ring_decay(1:n, s), ring_xi(1:n, s), decay0, heated)
             if (heated) then
-                call sweep_velocity(by_velocity(first(j):first(j + 1) - 1), m)
+                nheated = nheated + 1
+                do c = first(j), first(j + 1) - 1, HEATED_VECTOR
+                    nwait = nwait + 1
+                    k = min(HEATED_VECTOR, first(j + 1) - c)
+                    wait_lane(:, nwait) = by_velocity(c)
+                    wait_lane(1:k, nwait) = by_velocity(c:c + k - 1)
+                    wait_real(nwait) = k
+                    wait_slot(nwait) = s
+                    wait_decay0(nwait) = decay0
+                    if (nwait == HEATED_GROUPS) call sweep_waiting()
+                end do
             else
                 iso_lane(niso + 1:niso + m) = by_velocity(first(j):first(j + 1) - 1)
                 ld(niso + 1:niso + m) = d(iso_lane(niso + 1:niso + m))
@@ -472,9 +574,10 @@ contains
                 niso = niso + m
             end if
         end do
-        call sweep_isothermal(n, zs, ss, periodic, niso, ld(1:niso), lr(1:niso), &
-                              le(1:niso), lps(1:niso), lpxs(1:niso), lnc(1:niso), &
-                              ls2(1:niso))
+        if (nwait > 0) call sweep_waiting()
+        call sweep_isothermal(n, zs(1:n), ss(1:n), periodic, niso, ld(1:niso), &
+                              lr(1:niso), le(1:niso), lps(1:niso), lpxs(1:niso), &
+                              lnc(1:niso), ls2(1:niso))
         fn(iso_lane(1:niso)) = lps(1:niso)
         fxs(iso_lane(1:niso)) = lpxs(1:niso)
         nc(iso_lane(1:niso)) = lnc(1:niso)
@@ -484,21 +587,38 @@ contains
 
     contains
 
-        !> The m lanes `lanes` of one heated velocity, with the per-site
-        !> rates just computed; results scattered back to those lanes.
-        subroutine sweep_velocity(lanes, m)
-            integer, intent(in) :: m, lanes(m)
-            real(dp) :: ps(m), pxs(m), cs(m), ss2(m), xs(m), xm(m)
+        !> Sweep the nwait waiting vectors (a partial set is filled with
+        !> copies of the first, whose results are discarded: lanes never
+        !> interact) and scatter their real lanes' results.
+        subroutine sweep_waiting()
+            real(dp), dimension(HEATED_VECTOR, HEATED_GROUPS) :: bd, bw, be, bps, bpxs, &
+                                                                 bnc, bs2, bxs, bxm
+            integer :: q, kk
 
-            call sweep_lanes(n, zs, ss, periodic, m, d(lanes), ratio, decay, xi, &
-                             decay0, ps, pxs, cs, ss2, xs, xm)
-            fn(lanes) = ps
-            fxs(lanes) = pxs
-            nc(lanes) = cs
-            s2(lanes) = ss2
-            xisum(lanes) = xs
-            ximax(lanes) = xm
-        end subroutine sweep_velocity
+            do q = nwait + 1, HEATED_GROUPS
+                wait_lane(:, q) = wait_lane(:, 1)
+                wait_real(q) = 0
+                wait_slot(q) = wait_slot(1)
+                wait_decay0(q) = wait_decay0(1)
+            end do
+            do q = 1, HEATED_GROUPS
+                bd(:, q) = d(wait_lane(:, q))
+                call start_state(periodic, bd(:, q) - zs(n), ring_decay(n, wait_slot(q)), &
+                                 wait_decay0(q), bw(:, q), be(:, q))
+            end do
+            call sweep_heated(n2, zs, ss, bd, bw, be, HEATED_GROUPS, wait_slot, ring_ratio, &
+                              ring_decay, ring_xi, bps, bpxs, bnc, bs2, bxs, bxm)
+            do q = 1, HEATED_GROUPS
+                kk = wait_real(q)
+                fn(wait_lane(1:kk, q)) = bps(1:kk, q)
+                fxs(wait_lane(1:kk, q)) = bpxs(1:kk, q)
+                nc(wait_lane(1:kk, q)) = bnc(1:kk, q)
+                s2(wait_lane(1:kk, q)) = bs2(1:kk, q)
+                xisum(wait_lane(1:kk, q)) = bxs(1:kk, q)
+                ximax(wait_lane(1:kk, q)) = bxm(1:kk, q)
+            end do
+            nwait = 0
+        end subroutine sweep_waiting
     end subroutine steady_lanes
 
     !> One steady state (d, v) with the state of every site (the
