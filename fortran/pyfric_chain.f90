@@ -56,7 +56,7 @@ module pyfric_chain
     use, intrinsic :: ieee_arithmetic, only: ieee_support_underflow_control, &
                                              ieee_set_underflow_mode
     use pyfric_kinds, only: dp
-    use pyfric_thermal, only: solve_consistency
+    use pyfric_thermal, only: lambert_block, W_BLOCK
     implicit none
     private
     ! Lanes per block of the isothermal sweep: 32 doubles are four AVX-512
@@ -389,46 +389,116 @@ contains
         end if
     end subroutine check_chain_args
 
-    !> Per-site rates for one velocity (docs/model.md section 4), for the sites
-    !> whose forward slopes are `slope` (in any order; the outputs follow
-    !> it).  Without heating every site has the ambient tau/dt and decay
-    !> factor and xi = 0.  With heating, a contact site of slope s has
-    !> xi = W(heat_coef v^2 s^2) and eta = eta0 exp(-xi); the decay factor
-    !> a lane takes from it is that site's ("carried") or the ambient one
-    !> ("ambient").  The solves happen once per velocity and serve every
-    !> indentation of the batch.  heated is false when the result is the
+    !> Per-site rates for one velocity (docs/model.md section 4), for the n
+    !> sites of heights zs and forward slopes `slope` (in any order; the
+    !> outputs follow it).  Without heating every site has the ambient
+    !> tau/dt and decay factor and xi = 0.  With heating, a contact site of
+    !> slope s has xi = W(heat_coef v^2 s^2) and eta = eta0 exp(-xi), so
+    !> tau/dt = r0 exp(-xi) (r0 the ambient value) and the decay factor
+    !> exp(-dt/tau) = exp(-exp(xi)/r0); lambert_block gives both exp(-xi)
+    !> and exp(xi) with xi.  The decay factor a lane takes from the site is
+    !> that ("carried") or the ambient one ("ambient").  Only sites that
+    !> some lane can touch need this: contact needs g = d - zs > 0, so the
+    !> sites with zs >= dmax (the largest indentation of the velocity) are
+    !> left at the ambient values; a site's rates never depend on dmax or
+    !> on the other sites.  heated is false when the result is the
     !> isothermal model exactly.
-    pure subroutine site_rates(n, slope, v, dx, shear_modulus, viscosity, &
-                               heat_coef, ambient, ratio, decay, xi, decay0, &
-                               heated)
+    pure subroutine site_rates(n, zs, slope, dmax, v, dx, shear_modulus, viscosity, &
+                               heat_coef, ambient, ratio, decay, xi, decay0, heated)
         integer, intent(in) :: n
-        real(dp), intent(in) :: slope(n), v, dx, shear_modulus, viscosity
+        real(dp), intent(in) :: zs(n), slope(n), dmax, v, dx, shear_modulus, viscosity
         real(dp), intent(in) :: heat_coef
         logical, intent(in) :: ambient
         real(dp), intent(out) :: ratio(n), decay(n), xi(n), decay0
         logical, intent(out) :: heated
-        real(dp) :: r0
-        integer :: st
+        real(dp), dimension(W_BLOCK) :: bz, bs, bxi, bratio, bdecay
+        real(dp) :: r0, c
+        integer :: first, last, m
 
         call rates_isothermal(v, dx, shear_modulus, viscosity, r0, decay0)
-        if (heat_coef > 0.0_dp .and. v > 0.0_dp) then
-            call solve_consistency(n, heat_coef * v**2 * slope**2, xi, st)
-            call rates_isothermal(v, dx, shear_modulus, viscosity * exp(-xi), &
-                                  ratio, decay)
-            ! A site whose tau equals the ambient one takes the ambient
-            ! decay factor itself: the vectorised exp above may differ from
-            ! the scalar one in the last bit, and negligible heating must
-            ! give the isothermal numbers exactly.
-            where (ratio == r0) decay = decay0
-            if (ambient) decay = decay0
-            heated = any(xi /= 0.0_dp) .or. any(decay /= decay0)
-        else
+        heated = .false.
+        if (.not. (heat_coef > 0.0_dp .and. v > 0.0_dp)) then
             xi = 0.0_dp
             ratio = r0
             decay = decay0
-            heated = .false.
+            return
         end if
+        c = heat_coef * v**2
+        do first = 1, n - W_BLOCK + 1, W_BLOCK
+            last = first + W_BLOCK - 1
+            call block_rates(zs(first:last), slope(first:last), dmax, c, r0, decay0, ambient, &
+                             xi(first:last), ratio(first:last), decay(first:last))
+        end do
+        first = n - mod(n, W_BLOCK) + 1
+        if (first <= n) then
+            ! the last, partial block, padded with sites no lane touches
+            m = n - first + 1
+            bz = dmax
+            bs = 0.0_dp
+            bz(1:m) = zs(first:n)
+            bs(1:m) = slope(first:n)
+            call block_rates(bz, bs, dmax, c, r0, decay0, ambient, bxi, bratio, bdecay)
+            xi(first:n) = bxi(1:m)
+            ratio(first:n) = bratio(1:m)
+            decay(first:n) = bdecay(1:m)
+        end if
+        ! (xi = 0 gives exp(-xi) = 1, hence the ambient rates)
+        heated = any(xi /= 0.0_dp)
     end subroutine site_rates
+
+    !> site_rates for one block of sites (heights bz, slopes bs), phi =
+    !> c s^2; a block with no site below dmax takes the ambient values
+    !> (xi = 0, ratio = r0, decay = decay0).
+    pure subroutine block_rates(bz, bs, dmax, c, r0, decay0, ambient, bxi, bratio, bdecay)
+        real(dp), intent(in) :: bz(W_BLOCK), bs(W_BLOCK), dmax, c, r0, decay0
+        logical, intent(in) :: ambient
+        real(dp), intent(out) :: bxi(W_BLOCK), bratio(W_BLOCK), bdecay(W_BLOCK)
+        real(dp), dimension(W_BLOCK) :: phi, e, inv_e
+        real(dp) :: inv_r0
+        integer :: j, ntouch
+
+        ! (a count rather than any(), which exits early and does not
+        ! vectorise)
+        ntouch = 0
+        do j = 1, W_BLOCK
+            ntouch = ntouch + merge(1, 0, bz(j) < dmax)
+        end do
+        if (ntouch == 0) then
+            bxi = 0.0_dp
+            bratio = r0
+            bdecay = decay0
+            return
+        end if
+        do j = 1, W_BLOCK
+            phi(j) = c * bs(j)**2
+        end do
+        call lambert_block(phi, bxi, e, inv_e)
+        do j = 1, W_BLOCK
+            bratio(j) = r0 * e(j)
+        end do
+        ! exp(-dt/tau) = exp(-exp(xi)/r0); dt/tau > 230: relaxation is
+        ! complete within one step (as in rates_isothermal; heating only
+        ! shortens tau, so r0 <= 1/230 settles the whole block).  A site
+        ! whose tau/dt is the ambient one takes the ambient decay factor
+        ! itself, so that negligible heating gives the isothermal numbers
+        ! exactly.
+        bdecay = decay0
+        if (.not. ambient) then
+            bdecay = 0.0_dp
+            if (r0 > 1.0_dp / 230.0_dp) then
+                inv_r0 = 1.0_dp / r0
+                ! (not unrolled: the unrolled loop calls the scalar exp)
+                !GCC$ unroll 1
+                do j = 1, W_BLOCK
+                    bdecay(j) = merge(exp(-(inv_r0 * inv_e(j))), 0.0_dp, &
+                                      bratio(j) > 1.0_dp / 230.0_dp)
+                end do
+            end if
+            do j = 1, W_BLOCK
+                bdecay(j) = merge(decay0, bdecay(j), bratio(j) == r0)
+            end do
+        end if
+    end subroutine block_rates
 
     !> Stable counting sort of lanes by velocity: the lanes of velocity j
     !> are by_velocity(first(j):first(j + 1) - 1), in their own order.
@@ -551,9 +621,10 @@ contains
             heated = .false.
             s = mod(nheated, HEATED_GROUPS) + 1
             if (heat_coef > 0.0_dp .and. v(j) > 0.0_dp) &
-                call site_rates(n, ss(1:n), v(j), dx, shear_modulus, viscosity, &
-                                heat_coef, ambient, ring_ratio(1:n, s), &
-                                ring_decay(1:n, s), ring_xi(1:n, s), decay0, heated)
+                call site_rates(n, zs(1:n), ss(1:n), maxval(d(by_velocity(first(j):first(j + 1) - 1))), &
+                                v(j), dx, shear_modulus, viscosity, heat_coef, ambient, &
+                                ring_ratio(1:n, s), ring_decay(1:n, s), ring_xi(1:n, s), &
+                                decay0, heated)
             if (heated) then
                 nheated = nheated + 1
                 do c = first(j), first(j + 1) - 1, HEATED_VECTOR
@@ -649,7 +720,7 @@ contains
             call ieee_set_underflow_mode(gradual=.false.)
         call forward_slopes(n, z0, dx, periodic, slope)
         call sweep_order(n, z0, periodic, order)
-        call site_rates(n, slope(order), v, dx, shear_modulus, viscosity, &
+        call site_rates(n, z0(order), slope(order), d, v, dx, shear_modulus, viscosity, &
                         heat_coef, ambient, ratio, decay, xs, decay0, heated)
         if (decay0 >= 1.0_dp) then
             status = 3  ! as in steady_lanes

@@ -12,7 +12,8 @@ the temperature rise dT follows from the power dissipated in the damper
 with s the slope of the rigid surface at the site (s = c on a cone, where
 ``phi = chi*vc**2``, eq 49).  Its root is the principal branch of the
 Lambert W function, ``xi = W0(phi)``; :func:`solve_consistency` computes it
-in Fortran (Newton on the log form, vectorised, about one ulp).
+in Fortran (a Taylor series, or one high-order correction of the log form;
+vectorised, about one ulp).
 
 The module also gives the approximations drawn in Fig 5, the heated-cone
 relations of section 3.1 (eqs 46, 51, 52, 54, chi_c = 1/e and the
@@ -107,10 +108,12 @@ def solve_consistency(phi):
     """Dimensionless temperature rise xi, the root of xi = phi*exp(-xi) (eq 50).
 
     The principal Lambert W function, ``xi = W0(phi)``, computed by the
-    Fortran kernel: Winitzki's starting guess and three Newton steps on
-    ``xi + ln(xi) = ln(phi)`` (no overflow for any phi), relative error
-    <= 5e-16 against ``scipy.special.lambertw(phi).real`` over
-    1e-300 .. 1e300, several times faster.
+    Fortran kernel: for phi <= 1/32 its Taylor series, otherwise a
+    polynomial guess and one correction of high order on
+    ``xi + ln(xi) = ln(phi)`` (no overflow for any phi); within about one
+    ulp of a long-double reference and within 1e-15 relative of
+    ``scipy.special.lambertw(phi).real`` over 1e-300 .. 1e300, many times
+    faster.
 
     Parameters
     ----------

@@ -64,3 +64,49 @@ def chain_three_pass(z0, dx, d, v, shear_modulus, viscosity, start=0, passes=3):
             fn += fi
             fx += fi * slope[i]
     return dict(fn=fn, fxs=fx, nc=nc, s2=s2, w=w, f=f)
+
+
+def heated_chain_longdouble(z0, dx, d, v, shear_modulus, viscosity, heat_coef, ambient=False):
+    """Heated periodic chain in long double, one (d, v) (docs/model.md sections 3, 4).
+
+    Every step of the model after the float64 slopes in long double: the
+    root of xi = phi exp(-xi) (scipy's value refined by Newton on
+    xi + ln xi = ln phi), eta = eta0 exp(-xi), tau/dt and the decay factor
+    exp(-dt/tau) of each site, and the sweep from the deepest site, a free
+    element keeping the decay factor of its last contact ("carried") or
+    the ambient one.  Returns F_N and the signed sum f*slope in N.
+    """
+    from scipy.special import lambertw
+
+    ld = np.longdouble
+    n = len(z0)
+    slope = (np.roll(z0, -1) - z0) / dx
+    i0 = int(np.argmin(z0))
+    order = list(range(i0 - 1, -1, -1)) + list(range(n - 1, i0 - 1, -1))
+    phi = heat_coef * v**2 * slope**2
+    xi = lambertw(phi).real.astype(ld)
+    p = phi.astype(ld)
+    pos = phi > 0
+    for _ in range(3):
+        xi[pos] -= xi[pos] / (1 + xi[pos]) * (xi[pos] + np.log(xi[pos]) - np.log(p[pos]))
+    ratio = ld(viscosity) * np.exp(-xi) * ld(v) / (ld(shear_modulus) * ld(dx))
+    decay = np.where(ratio > ld(1) / 230, np.exp(-1 / ratio), ld(0))
+    ratio0 = ld(viscosity) * ld(v) / (ld(shear_modulus) * ld(dx))
+    decay0 = np.exp(-1 / ratio0)
+    if ambient:
+        decay[:] = decay0
+    g0 = ld(d) - ld(z0[i0])
+    w, ec = (g0, decay[i0]) if g0 > 0 else (ld(0), decay0)
+    fn = fx = ld(0)
+    for i in order:
+        g = ld(d) - ld(z0[i])
+        wf = w * ec
+        if g > wf:
+            f = max(g + ratio[i] * (g - w), ld(0))
+            fn += f
+            fx += f * ld(slope[i])
+            w, ec = g, decay[i]
+        else:
+            w = wf
+    k = ld(4 * shear_modulus * dx)
+    return float(k * fn), float(k * fx)

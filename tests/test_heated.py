@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from pyfric import PAPER_MATERIAL, Material, cone, contact, surface, thermal
+from reference import heated_chain_longdouble
 
 H, L, N = 0.5e-6, 0.01, 5000
 DX = L / N
@@ -42,6 +43,24 @@ def test_no_heating_is_the_isothermal_model(rough):
         np.testing.assert_array_equal(res.normal_force, iso.normal_force)
         np.testing.assert_array_equal(res.tangential_force, iso.tangential_force)
         assert np.array_equal(res.contact_count, iso.contact_count)
+
+
+@pytest.mark.parametrize("mode", ["carried", "ambient"])
+def test_heated_chain_agrees_with_long_double(rough, mode):
+    # where heating matters (xi up to ~8 at 20 m/s) and in light contact,
+    # where a total is a sum of few forces: the kernel's rates and sweep in
+    # double against the model evaluated in long double (tests/reference.py)
+    z0 = rough[2]
+    m = PAPER_MATERIAL
+    d = np.array([0.005, 0.5, 5.0]) * H
+    v = np.array([0.02, 2.0, 20.0])
+    res = contact.steady_state(z0, DX, d, v, m, heating=mode)
+    for a in range(d.size):
+        for b in range(v.size):
+            fn, fxs = heated_chain_longdouble(z0, DX, d[a], v[b], m.shear_modulus, m.viscosity,
+                                              m.heat_coefficient, ambient=mode == "ambient")
+            assert res.normal_force[a, b] == pytest.approx(fn, rel=1e-12)
+            assert res.tangential_force[a, b] == pytest.approx(abs(fxs), rel=1e-12)
 
 
 def test_heated_grid_is_batch_independent(rough):

@@ -32,9 +32,33 @@ def test_solver_matches_scipy_over_logspace():
 
 def test_solver_matches_scipy_where_guess_is_worst_and_near_one():
     # The starting guess is least accurate for phi of order 1-100 and the
-    # Newton steps contract slowest there; sample it densely.
+    # correction has the most to do there; sample it densely.
     phi = np.concatenate([np.linspace(1e-6, 50.0, 500_001), np.logspace(-8, 8, 200_001)])
     assert _max_rel_err(phi) <= RTOL_SOLVER
+
+
+@pytest.mark.parametrize("edge", [1 / 32, math.exp(8.0)])
+def test_solver_across_its_region_edges(edge):
+    # the Taylor series ends at phi = 1/32 and the polynomial guess at
+    # ln(phi) = 8 (pyfric_thermal.f90): both sides agree with scipy, and
+    # the result stays monotone across
+    phi = np.linspace(edge * (1 - 1e-3), edge * (1 + 1e-3), 200_001)
+    assert _max_rel_err(phi) <= RTOL_SOLVER
+    assert np.all(np.diff(thermal.solve_consistency(phi)) >= 0)
+
+
+def test_solver_value_independent_of_its_neighbours():
+    # values are solved in blocks, each region only where a block needs it:
+    # a value must give the same bits among small, large or special values
+    # and at any position
+    rng = np.random.default_rng(7)
+    probe = 10.0 ** rng.uniform(-6, 6, 64)
+    alone = np.array([thermal.solve_consistency(p) for p in probe])
+    for fill in (0.0, 1e-9, 3.0, 1e12, np.inf):
+        for offset in (0, 1, 5, 31):
+            arr = np.full(offset + probe.size + 7, fill)
+            arr[offset:offset + probe.size] = probe
+            assert np.array_equal(thermal.solve_consistency(arr)[offset:offset + probe.size], alone)
 
 
 def test_solver_random_log_uniform_including_extremes():
