@@ -4,13 +4,15 @@ usage: python tools/lambert_w_coefficients.py
 
 Three tables, derived as the module header describes:
 
-- SMALL: Taylor coefficients of W(x)/x = exp(-W(x)) and of x/W(x) = exp(W(x))
-  about x = 0, exact rationals from Lagrange inversion,
-  [x^k] W(x)/x = (-(k+1))^k / (k+1)!  and  [x^k] exp(W(x)) = (1-k)^(k-1) / k!.
+- SMALL: Taylor coefficients of W(x)/x = exp(-W(x)) about x = 0, exact
+  rationals from Lagrange inversion, [x^k] W(x)/x = (-(k+1))^k / (k+1)!.
 - GUESS: a polynomial in s = (t - c)/h, t = ln(x), approximating W(e^t) on
   [ln SMALL_MAX, GUESS_T_MAX] (weighted Chebyshev least squares against
   scipy.special.lambertw; it only starts the correction, so its error, a
   few 1e-3, sets the number of correction terms, not the result).
+- LOG2: a cubic c1 f + c2 f^2 + c3 f^3 for log2(1 + f), 0 <= f < 1 (least
+  squares; about 1.3e-3 at worst): the rough ln(x) from the bits of x that
+  feeds GUESS.
 - ALPHA: the correction u = sum_k alpha_k(r) omega^k solving
   u - r (u - ln(1 + u)) = omega (the log form of the consistency equation
   about a guess a, r = 1/(1 + a)), by Lagrange inversion; alpha_k is a
@@ -26,18 +28,15 @@ import numpy as np
 from numpy.polynomial import chebyshev
 from scipy.special import lambertw
 
-SMALL_MAX = 1.0 / 32.0  # keep in step with the Fortran module
-SMALL_DEGREE = 14
+SMALL_MAX = 1.0 / 64.0  # keep in step with the Fortran module
+SMALL_DEGREE = 10
 GUESS_T_MAX = 8.0
-GUESS_DEGREE = 8
+GUESS_DEGREE = 9
 ALPHA_TERMS = 6
 
 
-def small_tables():
-    p1 = [Fraction((-(k + 1)) ** k, factorial(k + 1)) for k in range(SMALL_DEGREE + 1)]
-    p2 = [Fraction(1)] + [Fraction((1 - k) ** (k - 1), factorial(k))
-                          for k in range(1, SMALL_DEGREE + 1)]
-    return p1, p2
+def small_table():
+    return [Fraction((-(k + 1)) ** k, factorial(k + 1)) for k in range(SMALL_DEGREE + 1)]
 
 
 def guess_table():
@@ -47,6 +46,13 @@ def guess_table():
     half, centre = (t1 - t0) / 2, (t1 + t0) / 2
     c = chebyshev.chebfit((t - centre) / half, y, GUESS_DEGREE, w=1 / y)
     return chebyshev.cheb2poly(c), centre, half
+
+
+def log2_cubic():
+    f = np.linspace(0.0, 1.0, 10001)
+    basis = np.stack([f, f**2, f**3], axis=1)
+    c = np.linalg.lstsq(basis, np.log2(1 + f), rcond=None)[0]
+    return c, np.max(np.abs(basis @ c - np.log2(1 + f)))
 
 
 def alpha_table(terms):
@@ -89,18 +95,19 @@ def alpha_table(terms):
 
 
 def fortran(x):
-    return f"{float(x)!r}_dp".replace("e", "e") if not float(x).is_integer() else f"{float(x)!r}_dp"
+    """A double-precision Fortran literal that reads back as float(x) exactly."""
+    return f"{float(x)!r}_dp"
 
 
 def main():
-    p1, p2 = small_tables()
     print(f"! exp(-W(x)) = W(x)/x, x^0 .. x^{SMALL_DEGREE}")
-    print(", ".join(fortran(a) for a in p1))
-    print(f"! exp(W(x)) = x/W(x), x^0 .. x^{SMALL_DEGREE}")
-    print(", ".join(fortran(a) for a in p2))
+    print(", ".join(fortran(a) for a in small_table()))
     g, centre, half = guess_table()
     print(f"! guess: s = (t - {centre!r}) / {half!r}, s^0 .. s^{GUESS_DEGREE}")
     print(", ".join(fortran(a) for a in g))
+    c, err = log2_cubic()
+    print(f"! log2(1 + f) ~ c1 f + c2 f^2 + c3 f^3 (max error {err:.2g})")
+    print(", ".join(f"{x:.8g}_dp" for x in c))
     for k, c in enumerate(alpha_table(ALPHA_TERMS), start=1):
         print(f"! alpha_{k}(r): " + ", ".join(str(x) for x in c))
 
