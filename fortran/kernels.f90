@@ -65,6 +65,57 @@ subroutine chain_lanes(n, z0, dx, periodic, nv, v, nl, d, lane_v, &
     nc = nint(ncd)
 end subroutine chain_lanes
 
+!> The per-site rates of every velocity v(1:nv) on profile z0 for
+!> chain_lanes_rated: tau/dt, the decay factor exp(-dt/tau) a contact hands
+!> on, and xi, each (nr, nv) with nr = n + mod(n, 2) rows in the kernel's
+!> own site order; heated(j) = 1 where velocity j is heated.  Arguments
+!> and status as chain_lanes.  Load control calls it once and the lane
+!> kernel many times: the rates depend on the profile, the velocities and
+!> the material, not on the indentations.
+subroutine chain_rates(n, z0, dx, periodic, nv, v, shear_modulus, viscosity, &
+                       heat_coef, ambient, nr, ratio, decay, xi, heated, status)
+    use pyfric_chain, only: velocity_rates
+    implicit none
+    integer, intent(in) :: n, periodic, nv, ambient, nr
+    double precision, intent(in) :: z0(n), dx, v(nv)
+    double precision, intent(in) :: shear_modulus, viscosity, heat_coef
+    double precision, intent(out) :: ratio(nr, nv), decay(nr, nv), xi(nr, nv)
+    integer, intent(out) :: heated(nv)
+    integer, intent(out) :: status
+!f2py threadsafe
+
+    call velocity_rates(n, z0, dx, periodic /= 0, nv, v, shear_modulus, viscosity, &
+                        heat_coef, ambient /= 0, nr, ratio, decay, xi, heated, status)
+end subroutine chain_rates
+
+!> chain_lanes with the rates of chain_rates for the same z0, dx,
+!> periodic, v, material and ambient (not checked: the caller keeps them
+!> together): the same results, bit for bit, without computing the rates.
+subroutine chain_lanes_rated(n, z0, dx, periodic, nv, v, nl, d, lane_v, &
+                             shear_modulus, viscosity, heat_coef, ambient, nr, &
+                             ratio, decay, xi, heated, fn, fxs, nc, s2, xisum, &
+                             ximax, status)
+    use pyfric_chain, only: steady_lanes_rated
+    implicit none
+    integer, intent(in) :: n, periodic, nv, nl, ambient, nr
+    integer, intent(in) :: lane_v(nl), heated(nv)
+    double precision, intent(in) :: z0(n), dx, v(nv), d(nl)
+    double precision, intent(in) :: shear_modulus, viscosity, heat_coef
+    double precision, intent(in) :: ratio(nr, nv), decay(nr, nv), xi(nr, nv)
+    double precision, intent(out) :: fn(nl), fxs(nl), s2(nl)
+    double precision, intent(out) :: xisum(nl), ximax(nl)
+    integer, intent(out) :: nc(nl)
+    integer, intent(out) :: status
+    double precision :: ncd(nl)
+!f2py threadsafe
+
+    call steady_lanes_rated(n, z0, dx, periodic /= 0, nv, v, nl, d, lane_v, &
+                            shear_modulus, viscosity, heat_coef, ambient /= 0, nr, &
+                            ratio, decay, xi, heated, fn, fxs, ncd, s2, xisum, &
+                            ximax, status)
+    nc = nint(ncd)
+end subroutine chain_lanes_rated
+
 !> One steady state (d, v) with the state of every site: compression w(n)
 !> (m), force f(n) (N), contact flag contact(n), xi(n) = alpha dT at
 !> contact sites (0 elsewhere).  Arguments and status as chain_lanes.

@@ -77,7 +77,7 @@ module pyfric_chain
     integer, parameter :: HEATED_GROUPS = 3
 
     ! The drivers behind pyfric._kernels; everything else is their detail.
-    public :: steady_lanes, steady_profile
+    public :: steady_lanes, steady_lanes_rated, velocity_rates, steady_profile
 
 contains
 
@@ -548,11 +548,118 @@ contains
         real(dp), intent(out) :: fn(nl), fxs(nl), nc(nl), s2(nl)
         real(dp), intent(out) :: xisum(nl), ximax(nl)
         integer, intent(out) :: status
-        ! Visiting order, padded to an even length for sweep_heated.
-        real(dp) :: slope(n), zs(n + mod(n, 2)), ss(n + mod(n, 2))
         ! Per-site rates of the last HEATED_GROUPS heated velocities (a
         ! ring: a sweep never spans more velocities than it has vectors).
         real(dp), dimension(n + mod(n, 2), HEATED_GROUPS) :: ring_ratio, ring_decay, ring_xi
+        integer :: no_flags(nv)
+
+        no_flags = 0
+        call run_lanes(n, z0, dx, periodic, nv, v, nl, d, lane_v, shear_modulus, viscosity, &
+                       heat_coef, ambient, .false., HEATED_GROUPS, ring_ratio, ring_decay, &
+                       ring_xi, no_flags, fn, fxs, nc, s2, xisum, ximax, status)
+    end subroutine steady_lanes
+
+    !> steady_lanes with the per-site rates of every velocity given
+    !> (velocity_rates for the same profile and parameters): the same
+    !> bits, without computing them again.  Load control evaluates the same
+    !> velocities many times (docs/model.md section 6).  nr = n + mod(n, 2)
+    !> (status 1 otherwise).
+    subroutine steady_lanes_rated(n, z0, dx, periodic, nv, v, nl, d, lane_v, &
+                                  shear_modulus, viscosity, heat_coef, ambient, &
+                                  nr, ratio, decay, xi, heated, &
+                                  fn, fxs, nc, s2, xisum, ximax, status)
+        integer, intent(in) :: n, nv, nl, lane_v(nl), nr, heated(nv)
+        real(dp), intent(in) :: z0(n), dx, v(nv), d(nl)
+        real(dp), intent(in) :: shear_modulus, viscosity, heat_coef
+        real(dp), intent(in), dimension(nr, nv) :: ratio, decay, xi
+        logical, intent(in) :: periodic, ambient
+        real(dp), intent(out) :: fn(nl), fxs(nl), nc(nl), s2(nl)
+        real(dp), intent(out) :: xisum(nl), ximax(nl)
+        integer, intent(out) :: status
+
+        if (nr /= n + mod(n, 2)) then
+            fn = 0.0_dp
+            fxs = 0.0_dp
+            nc = 0.0_dp
+            s2 = 0.0_dp
+            xisum = 0.0_dp
+            ximax = 0.0_dp
+            status = 1
+            return
+        end if
+        call run_lanes(n, z0, dx, periodic, nv, v, nl, d, lane_v, shear_modulus, viscosity, &
+                       heat_coef, ambient, .true., nv, ratio, decay, xi, heated, &
+                       fn, fxs, nc, s2, xisum, ximax, status)
+    end subroutine steady_lanes_rated
+
+    !> Per-site rates of every velocity (site_rates at every site, in
+    !> visiting order with the padding site of sweep_heated; heated(j) = 1
+    !> where velocity j is heated), for steady_lanes_rated.  nr = n +
+    !> mod(n, 2); status as steady_lanes.
+    subroutine velocity_rates(n, z0, dx, periodic, nv, v, shear_modulus, viscosity, &
+                              heat_coef, ambient, nr, ratio, decay, xi, heated, status)
+        integer, intent(in) :: n, nv, nr
+        real(dp), intent(in) :: z0(n), dx, v(nv), shear_modulus, viscosity, heat_coef
+        logical, intent(in) :: periodic, ambient
+        real(dp), intent(out), dimension(nr, nv) :: ratio, decay, xi
+        integer, intent(out) :: heated(nv)
+        integer, intent(out) :: status
+        real(dp) :: slope(n), zs(n), ss(n), r0, decay0
+        integer :: order(n), j
+        logical :: hot
+
+        ratio = 0.0_dp
+        decay = 0.0_dp
+        xi = 0.0_dp
+        heated = 0
+        call check_chain_args(n, 1, dx, shear_modulus, viscosity, heat_coef, status)
+        if (status == 0 .and. (nv < 1 .or. nr /= n + mod(n, 2))) status = 1
+        if (status /= 0) return
+        if (any(.not. (v >= 0.0_dp))) then
+            status = 2
+            return
+        end if
+        if (ieee_support_underflow_control(dx)) &
+            call ieee_set_underflow_mode(gradual=.false.)
+        call forward_slopes(n, z0, dx, periodic, slope)
+        call sweep_order(n, z0, periodic, order)
+        zs = z0(order)
+        ss = slope(order)
+        do j = 1, nv
+            call rates_isothermal(v(j), dx, shear_modulus, viscosity, r0, decay0)
+            if (decay0 >= 1.0_dp) then
+                status = 3  ! as in steady_lanes
+                return
+            end if
+            ! every site: the indentations of later calls are not known
+            call site_rates(n, zs, ss, huge(1.0_dp), v(j), dx, shear_modulus, viscosity, &
+                            heat_coef, ambient, ratio(1:n, j), decay(1:n, j), xi(1:n, j), &
+                            decay0, hot)
+            if (hot) heated(j) = 1
+        end do
+    end subroutine velocity_rates
+
+    !> The driver behind steady_lanes (given = .false.: it computes each
+    !> heated velocity's rates into the ring rate_ratio, rate_decay,
+    !> rate_xi of nslot = HEATED_GROUPS columns) and steady_lanes_rated
+    !> (given = .true.: column j holds velocity j's rates, heated_given(j)
+    !> says whether it is heated; nothing is written to them).  The rate
+    !> arrays have no INTENT so that one driver serves both.
+    subroutine run_lanes(n, z0, dx, periodic, nv, v, nl, d, lane_v, &
+                         shear_modulus, viscosity, heat_coef, ambient, &
+                         given, nslot, rate_ratio, rate_decay, rate_xi, heated_given, &
+                         fn, fxs, nc, s2, xisum, ximax, status)
+        integer, intent(in) :: n, nv, nl, lane_v(nl), nslot, heated_given(nv)
+        logical, intent(in) :: given
+        real(dp), dimension(n + mod(n, 2), nslot) :: rate_ratio, rate_decay, rate_xi
+        real(dp), intent(in) :: z0(n), dx, v(nv), d(nl)
+        real(dp), intent(in) :: shear_modulus, viscosity, heat_coef
+        logical, intent(in) :: periodic, ambient
+        real(dp), intent(out) :: fn(nl), fxs(nl), nc(nl), s2(nl)
+        real(dp), intent(out) :: xisum(nl), ximax(nl)
+        integer, intent(out) :: status
+        ! Visiting order, padded to an even length for sweep_heated.
+        real(dp) :: slope(n), zs(n + mod(n, 2)), ss(n + mod(n, 2))
         real(dp) :: r0, decay0
         ! The isothermal list: its lanes' indentations and rates, the lane
         ! each entry stands for, and the sweep's outputs.
@@ -596,9 +703,11 @@ contains
             ! the site no lane touches (see sweep_heated)
             zs(n2) = huge(1.0_dp)
             ss(n2) = 0.0_dp
-            ring_ratio(n2, :) = 0.0_dp
-            ring_decay(n2, :) = 0.0_dp
-            ring_xi(n2, :) = 0.0_dp
+            if (.not. given) then
+                rate_ratio(n2, :) = 0.0_dp
+                rate_decay(n2, :) = 0.0_dp
+                rate_xi(n2, :) = 0.0_dp
+            end if
         end if
         call group_lanes(nv, nl, lane_v, first, by_velocity)
 
@@ -618,13 +727,19 @@ contains
             end if
             ! Only a heated velocity needs rates per site; skipping them
             ! otherwise keeps the cost of a velocity O(lanes), not O(n).
-            heated = .false.
-            s = mod(nheated, HEATED_GROUPS) + 1
-            if (heat_coef > 0.0_dp .and. v(j) > 0.0_dp) &
-                call site_rates(n, zs(1:n), ss(1:n), maxval(d(by_velocity(first(j):first(j + 1) - 1))), &
-                                v(j), dx, shear_modulus, viscosity, heat_coef, ambient, &
-                                ring_ratio(1:n, s), ring_decay(1:n, s), ring_xi(1:n, s), &
-                                decay0, heated)
+            if (given) then
+                s = j
+                heated = heated_given(j) /= 0
+            else
+                heated = .false.
+                s = mod(nheated, HEATED_GROUPS) + 1
+                if (heat_coef > 0.0_dp .and. v(j) > 0.0_dp) &
+                    call site_rates(n, zs(1:n), ss(1:n), &
+                                    maxval(d(by_velocity(first(j):first(j + 1) - 1))), &
+                                    v(j), dx, shear_modulus, viscosity, heat_coef, ambient, &
+                                    rate_ratio(1:n, s), rate_decay(1:n, s), rate_xi(1:n, s), &
+                                    decay0, heated)
+            end if
             if (heated) then
                 nheated = nheated + 1
                 do c = first(j), first(j + 1) - 1, HEATED_VECTOR
@@ -674,11 +789,11 @@ contains
             end do
             do q = 1, HEATED_GROUPS
                 bd(:, q) = d(wait_lane(:, q))
-                call start_state(periodic, bd(:, q) - zs(n), ring_decay(n, wait_slot(q)), &
+                call start_state(periodic, bd(:, q) - zs(n), rate_decay(n, wait_slot(q)), &
                                  wait_decay0(q), bw(:, q), be(:, q))
             end do
-            call sweep_heated(n2, zs, ss, bd, bw, be, HEATED_GROUPS, wait_slot, ring_ratio, &
-                              ring_decay, ring_xi, bps, bpxs, bnc, bs2, bxs, bxm)
+            call sweep_heated(n2, zs, ss, bd, bw, be, nslot, wait_slot, rate_ratio, &
+                              rate_decay, rate_xi, bps, bpxs, bnc, bs2, bxs, bxm)
             do q = 1, HEATED_GROUPS
                 kk = wait_real(q)
                 fn(wait_lane(1:kk, q)) = bps(1:kk, q)
@@ -690,7 +805,7 @@ contains
             end do
             nwait = 0
         end subroutine sweep_waiting
-    end subroutine steady_lanes
+    end subroutine run_lanes
 
     !> One steady state (d, v) with the state of every site (the
     !> computation behind pyfric._kernels.chain_profile): compression w(n)

@@ -17,7 +17,9 @@ import numpy as np
 
 from . import _validate as _v
 from ._kernels import chain_lanes as _chain_lanes
+from ._kernels import chain_lanes_rated as _chain_lanes_rated
 from ._kernels import chain_profile as _chain_profile
+from ._kernels import chain_rates as _chain_rates
 from .material import Material
 
 __all__ = [
@@ -220,20 +222,51 @@ def _check_velocity(name, v, material, dx):
     return v
 
 
-def _run_lanes(z0, dx, periodic, velocity, d, lane_v, material, mode):
+def _velocity_rates(z0, dx, periodic, velocity, material, mode):
+    """Per-site rates of every velocity for :func:`_run_lanes` (None without heating).
+
+    The kernel's chain_rates: a heated velocity's rates depend on the
+    profile, the material and the speed only, so a caller that evaluates
+    the same velocities at many indentations (load control) computes them
+    once.  The arrays are opaque (kernel site order) and belong to exactly
+    these arguments.  Arguments are validated by the caller.
+    """
+    if mode == "none":
+        return None
+    ratio, decay, xi, heated, status = _chain_rates(
+        n=z0.size, z0=z0, dx=dx, periodic=int(bool(periodic)), nv=velocity.size,
+        v=velocity, shear_modulus=material.shear_modulus, viscosity=material.viscosity,
+        heat_coef=material.heat_coefficient, ambient=int(mode == "ambient"),
+        nr=z0.size + z0.size % 2,
+    )
+    if status != 0:
+        raise _v.status_error("chain_rates", status)
+    return ratio, decay, xi, heated
+
+
+def _run_lanes(z0, dx, periodic, velocity, d, lane_v, material, mode, rates=None):
     """Kernel totals for lanes (d[l], velocity[lane_v[l] - 1]).
 
     ``lane_v`` holds 1-based velocity indices (int32, the kernel's own).
+    ``rates``: None, or :func:`_velocity_rates` of the same z0, dx,
+    periodic, velocity, material and mode (the same results, bit for bit,
+    without computing the rates again).
 
     Returns the dict of per-lane fields of :class:`SteadyState` (1-D,
     length len(d)).  Arguments are validated by the caller.
     """
-    fn, fxs, nc, s2, xisum, ximax, status = _chain_lanes(
+    args = dict(
         n=z0.size, z0=z0, dx=dx, periodic=int(bool(periodic)), nv=velocity.size,
         v=velocity, nl=d.size, d=d, lane_v=lane_v,
         shear_modulus=material.shear_modulus, viscosity=material.viscosity,
         heat_coef=material.heat_coefficient, ambient=int(mode == "ambient"),
     )
+    if rates is None:
+        fn, fxs, nc, s2, xisum, ximax, status = _chain_lanes(**args)
+    else:
+        ratio, decay, xi, heated = rates
+        fn, fxs, nc, s2, xisum, ximax, status = _chain_lanes_rated(
+            **args, nr=ratio.shape[0], ratio=ratio, decay=decay, xi=xi, heated=heated)
     if status != 0:
         raise _v.status_error("chain_lanes", status)
     fx = np.abs(fxs)

@@ -54,6 +54,7 @@ from .contact import (
     _check_velocity,
     _grid_axis,
     _run_lanes,
+    _velocity_rates,
 )
 
 __all__ = ["steady_state_at_load"]
@@ -185,9 +186,12 @@ def steady_state_at_load(
     target = np.tile(load, v.size)
     lane_v = np.repeat(np.arange(1, v.size + 1, dtype=np.int32), load.size)  # 1-based
     k = 4.0 * material.shear_modulus * dx
+    # With heating, each velocity's per-site rates are computed once here
+    # rather than in every kernel call (the same bits either way).
+    rates = _velocity_rates(z0, dx, periodic, v, material, mode)
 
     def evaluate(d, lanes):
-        return _run_lanes(z0, dx, periodic, v, d, lane_v[lanes], material, mode)
+        return _run_lanes(z0, dx, periodic, v, d, lane_v[lanes], material, mode, rates)
 
     d, fields, error, evaluations = _illinois(
         evaluate, target, z0.min(), elastic_indentation(z0, k, target), rtol)

@@ -63,6 +63,28 @@ def test_heated_chain_agrees_with_long_double(rough, mode):
             assert res.tangential_force[a, b] == pytest.approx(abs(fxs), rel=1e-12)
 
 
+@pytest.mark.parametrize("periodic", [True, False])
+@pytest.mark.parametrize("mode", ["carried", "ambient"])
+def test_precomputed_rates_give_the_same_bits(rough, periodic, mode):
+    # load control computes each velocity's rates once (contact._velocity_rates)
+    # and passes them to every kernel call: any set of lanes, light contact
+    # (few sites touchable) to full, odd n (the padding site), must give
+    # exactly what the kernel computes on its own
+    z0 = rough[3][:1001]
+    v = np.array([0.0, 1e-4, 0.05, 3.0, 20.0])
+    rng = np.random.default_rng(3)
+    d = np.concatenate([[z0.min() + 1e-9, -z0.min()], rng.uniform(-2, 3, 40) * H])
+    lane_v = rng.integers(1, v.size + 1, d.size).astype(np.int32)
+    rates = contact._velocity_rates(z0, DX, periodic, v, PAPER_MATERIAL, mode)
+    for lanes in (np.arange(d.size), np.arange(0, d.size, 7), np.array([5])):
+        own = contact._run_lanes(z0, DX, periodic, v, d[lanes], lane_v[lanes], PAPER_MATERIAL, mode)
+        given = contact._run_lanes(z0, DX, periodic, v, d[lanes], lane_v[lanes], PAPER_MATERIAL,
+                                   mode, rates)
+        for name in own:
+            assert np.array_equal(own[name], given[name], equal_nan=True), name
+    assert contact._velocity_rates(z0, DX, periodic, v, Material(10e6, 1e4), "none") is None
+
+
 def test_heated_grid_is_batch_independent(rough):
     # v = 0 has no heating and goes to the isothermal lanes; the others are
     # swept one velocity at a time: each case must equal itself alone
