@@ -7,6 +7,15 @@ system C compiler at -O2) runs one case at a time.  Targets (issue 3):
 The baseline also runs with flush-to-zero, as the kernel does, so that the
 speed-up from the lane layout can be told from that from avoiding
 subnormal arithmetic.
+
+Second section (issue 15): the heated chain on the grid of Fig 14
+(reproduce/fig14_friction_map_heated.ipynb: 21 dbar from 0.005 to 500 x
+36 v0 from 2e-6 to 20 m/s, the paper's material, H = 0.7, N = 5000,
+L = 1 cm, h = 0.5 um, the notebook's first surface), against the
+isothermal kernel on the same grid and surface.  Target: heated
+("carried", consistency solves included) at most 1.8x isothermal.  The
+three are timed in interleaved rounds, best of each; the spread of the
+rounds' ratios is printed, since the machine is shared.
 """
 
 import ctypes
@@ -73,6 +82,40 @@ def main():
     # and velocity, shared by the 32 indentations)
     t_h = best_time(lambda: contact.steady_state(z0, dx, d, v, PAPER_MATERIAL), repeat=5)
     row("heated chain, 'carried' (solver included)", t_h / updates * 1e9, "ns/site update")
+    print()
+    fig14_heated()
+
+
+def fig14_heated(rounds=5):
+    """Heated against isothermal on the Fig 14 grid (module docstring)."""
+    n, length, h, hurst = 5000, 0.01, 0.5e-6, 0.7
+    dx = length / n
+    z0 = surface.self_affine(n, length, h, hurst, seed=11)[0]
+    d = np.logspace(np.log10(0.005), np.log10(500), 21) * h
+    v = np.logspace(np.log10(2e-6), np.log10(20), 36)
+    iso = Material(PAPER_MATERIAL.shear_modulus, PAPER_MATERIAL.viscosity)
+    cases = {
+        "isothermal": lambda: contact.steady_state(z0, dx, d, v, iso),
+        "carried": lambda: contact.steady_state(z0, dx, d, v, PAPER_MATERIAL, heating="carried"),
+        "ambient": lambda: contact.steady_state(z0, dx, d, v, PAPER_MATERIAL, heating="ambient"),
+    }
+    times = {name: [] for name in cases}
+    for _ in range(rounds):
+        for name, call in cases.items():
+            times[name].append(best_time(call, repeat=2))
+    best = {name: min(t) for name, t in times.items()}
+    updates = n * d.size * v.size
+    print(f"Kelvin chain, heated, on the Fig 14 grid ({d.size} dbar x {v.size} v0, N = {n}, "
+          f"single thread; best of {rounds} interleaved rounds)")
+    row("isothermal kernel", best["isothermal"] / updates * 1e9, "ns/site update")
+    row("heated, 'carried' (consistency solves included)", best["carried"] / updates * 1e9,
+        "ns/site update")
+    row("heated, 'ambient' (consistency solves included)", best["ambient"] / updates * 1e9,
+        "ns/site update")
+    for mode, target in (("carried", " (target <= 1.8)"), ("ambient", "")):
+        ratios = np.array(times[mode]) / np.array(times["isothermal"])
+        row(f"ratio heated '{mode}' / isothermal{target}", best[mode] / best["isothermal"], "x")
+        print(f"    {'(rounds: ' + f'{ratios.min():.3f} .. {ratios.max():.3f})':<56}")
 
 
 if __name__ == "__main__":

@@ -26,10 +26,15 @@
 !>     lanes form one list, swept LANE_BLOCK at a time with the block's
 !>     state in registers (sweep_isothermal).
 !>   - Heated: the rates depend on the site as well.  A velocity's
-!>     per-site rates are computed once (site_rates) and its lanes go in
-!>     vectors of HEATED_VECTOR that share those rates; HEATED_GROUPS
-!>     vectors, of the same or of neighbouring velocities, are swept at a
-!>     time with their state in registers (sweep_heated).
+!>     per-site rates are computed once, for all its lanes and only at the
+!>     sites one of them can touch (site_rates: the consistency solves of
+!>     pyfric_thermal in blocks, which also give exp(-xi) and exp(xi)),
+!>     and its lanes go in vectors of HEATED_VECTOR that share them;
+!>     HEATED_GROUPS vectors, of the same or of neighbouring velocities,
+!>     are swept at a time with their state in registers (sweep_heated).
+!>     A caller that evaluates the same velocities many times (load
+!>     control) computes the rates once (velocity_rates) and passes them
+!>     back (steady_lanes_rated): the kernel keeps no state.
 !> Every lane runs the same arithmetic whatever its neighbours, so a case
 !> gives the same bits alone or in any grid.
 !>
@@ -39,7 +44,8 @@
 !>
 !> Subnormal numbers: a free compression decays geometrically and would
 !> pass through the subnormal range, where each operation costs ~100
-!> cycles on x86.  The drivers (steady_lanes, steady_profile) therefore run
+!> cycles on x86.  The drivers (steady_lanes, steady_lanes_rated,
+!> velocity_rates, steady_profile) therefore run
 !> with IEEE underflow set to flush-to-zero where the processor supports
 !> it; Fortran restores the caller's mode when they return.  A compression
 !> below 2.2e-308 m is zero for every purpose here, so no result changes;
@@ -69,10 +75,12 @@ module pyfric_chain
     ! Heated lanes (sweep_heated): a velocity's lanes in vectors of
     ! HEATED_VECTOR (one AVX-512 register per quantity; the lanes of a
     ! vector share their velocity's per-site rates), HEATED_GROUPS vectors
-    ! per sweep.  A lane carries eight quantities, so three vectors fill
-    ! the 32 registers; two or three are enough to hide the latency of a
-    ! site (measured on the Fig 14 grid: 2 and 3 alike, 4 spills).  Any
-    ! vector width gives the same numbers; only the speed differs.
+    ! per sweep.  A lane carries eight quantities, so three vectors about
+    ! fill the 32 registers and hide the latency of a site (measured on the
+    ! Fig 14 grid: 2 groups 4 % slower, 4 groups much slower, spilling).
+    ! A velocity with m lanes takes ceil(m/8) vectors (21 lanes: 24
+    ! slots).  Any vector width gives the same numbers; only the speed
+    ! differs.
     integer, parameter :: HEATED_VECTOR = 8
     integer, parameter :: HEATED_GROUPS = 3
 

@@ -170,7 +170,10 @@ def steady_state_at_load(
     rare case it does not bound the root), with a bisection step whenever
     three steps have not halved the bracket.  Each iteration is one call
     of the chain kernel for the cases still iterating, so a case's result
-    never depends on the others.  Without heating the grid of the
+    never depends on the others.  With heating, the per-site viscosities
+    (consistency solves) of every velocity depend on v0 and the slopes,
+    not on d: they are computed once, before the first iteration, and
+    passed to every call (the same numbers as computing them in each).  Without heating the grid of the
     benchmark (16 loads from light to full contact x 32 speeds, N = 5000)
     takes about 4.5 evaluations per case on average, at most 8.
     """
