@@ -86,7 +86,7 @@ def main():
     fig14_heated()
 
 
-def fig14_heated(rounds=5):
+def fig14_heated(rounds=10):
     """Heated against isothermal on the Fig 14 grid (module docstring)."""
     n, length, h, hurst = 5000, 0.01, 0.5e-6, 0.7
     dx = length / n
@@ -102,7 +102,9 @@ def fig14_heated(rounds=5):
     times = {name: [] for name in cases}
     for _ in range(rounds):
         for name, call in cases.items():
-            times[name].append(best_time(call, repeat=2))
+            # short windows, many of them: the best of each comes from a
+            # quiet moment of the shared machine
+            times[name].append(best_time(call, repeat=3, min_time=0.05))
     best = {name: min(t) for name, t in times.items()}
     updates = n * d.size * v.size
     print(f"Kelvin chain, heated, on the Fig 14 grid ({d.size} dbar x {v.size} v0, N = {n}, "

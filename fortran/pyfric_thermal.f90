@@ -64,7 +64,9 @@ module pyfric_thermal
     integer, parameter :: THERM_BAD_SIZE = 1
     integer, parameter :: THERM_BAD_PHI = 2
 
-    !> Values per block: one AVX-512 register (two AVX2 ones).
+    !> Values per block: four AVX-512 registers' worth (eight AVX2 ones),
+    !> enough independent work per operation; the chain tests whether a
+    !> lane can touch a site per block.
     integer, parameter :: W_BLOCK = 32
 
     !> Upper end of the Taylor region and its series (module header).

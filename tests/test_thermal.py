@@ -55,7 +55,7 @@ def test_solver_value_independent_of_its_neighbours():
     probe = 10.0 ** rng.uniform(-6, 6, 64)
     alone = np.array([thermal.solve_consistency(p) for p in probe])
     for fill in (0.0, 1e-9, 3.0, 1e12, np.inf):
-        for offset in (0, 1, 5, 31):
+        for offset in (0, 1, 5, 31, 100, 127):
             arr = np.full(offset + probe.size + 7, fill)
             arr[offset:offset + probe.size] = probe
             assert np.array_equal(thermal.solve_consistency(arr)[offset:offset + probe.size], alone)
