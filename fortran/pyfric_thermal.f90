@@ -226,6 +226,10 @@ contains
         end do
     end function exp_neg_w_series
 
+    !> The guess polynomial by Horner (one function per table: with the
+    !> table fixed, the loop unrolls to straight multiply-adds; with a
+    !> generic Horner taking the table as an argument the heated chain ran
+    !> 35 % slower).
     elemental real(dp) function horner_guess(s) result(a)
         real(dp), intent(in) :: s
         integer :: k
