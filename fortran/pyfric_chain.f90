@@ -270,8 +270,12 @@ contains
     !> visited site; site_rates).  n must be even: an odd profile gets a
     !> site appended that no lane touches (z = huge), whose free step
     !> changes only the final compression, which is not an output.
-    !> Outputs per lane: ps, pxs, nc, s2 as sweep_block; xs and xm = sum
-    !> and max of xi over contact sites.
+    !> Outputs per lane: ps, pxs, nc, s2 as sweep_block; xs = sum of xi
+    !> and s2max = max of slope**2 over contact sites (0 without contact).
+    !> The largest xi is that of the steepest contact site, since xi
+    !> increases with s^2 (the caller solves it for s2max: the same phi,
+    !> hence the same bits, as at that site); the maximum of s^2 needs
+    !> no register per vector for xi, which the sweep is short of.
     !>
     !> This is kelvin_step, written so that gfortran 12 keeps the 8 x 3
     !> vectors of lane state in registers with masked adds: a statement
@@ -285,13 +289,13 @@ contains
     !> the lanes of a vector share their velocity's rates, read once per
     !> site.
     pure subroutine sweep_heated(n, zs, ss, d, w0, ec0, nslot, slot, ratio, decay, xi, &
-                                 ps, pxs, nc, s2, xs, xm)
+                                 ps, pxs, nc, s2, xs, s2max)
         integer, intent(in) :: n, nslot, slot(HEATED_GROUPS)
         real(dp), intent(in) :: zs(n), ss(n)
         real(dp), intent(in), dimension(HEATED_VECTOR, HEATED_GROUPS) :: d, w0, ec0
         real(dp), intent(in), dimension(n, nslot) :: ratio, decay, xi
         real(dp), intent(out), dimension(HEATED_VECTOR, HEATED_GROUPS) :: ps, pxs, nc, s2, &
-                                                                             xs, xm
+                                                                             xs, s2max
         real(dp), dimension(HEATED_VECTOR, HEATED_GROUPS) :: aw, ae, aps, apx, anc, as2, axs, &
                                                               axm, bw, be, bps, bpx, bnc, &
                                                               bs2, bxs, bxm
@@ -326,7 +330,7 @@ contains
                     bnc(l, k) = merge(anc(l, k) + 1.0_dp, anc(l, k), m)
                     bs2(l, k) = merge(as2(l, k) + si2, as2(l, k), m)
                     bxs(l, k) = merge(axs(l, k) + x, axs(l, k), m)
-                    bxm(l, k) = merge(max(axm(l, k), x), axm(l, k), m)
+                    bxm(l, k) = merge(max(axm(l, k), si2), axm(l, k), m)
                 end do
             end do
             si = ss(step + 1)
@@ -347,7 +351,7 @@ contains
                     anc(l, k) = merge(bnc(l, k) + 1.0_dp, bnc(l, k), m)
                     as2(l, k) = merge(bs2(l, k) + si2, bs2(l, k), m)
                     axs(l, k) = merge(bxs(l, k) + x, bxs(l, k), m)
-                    axm(l, k) = merge(max(bxm(l, k), x), bxm(l, k), m)
+                    axm(l, k) = merge(max(bxm(l, k), si2), bxm(l, k), m)
                 end do
             end do
         end do
@@ -356,7 +360,7 @@ contains
         nc = anc
         s2 = as2
         xs = axs
-        xm = axm
+        s2max = axm
     end subroutine sweep_heated
 
     !> One case (indentation d), keeping the state of every site, all in
@@ -507,6 +511,23 @@ contains
             end do
         end if
     end subroutine block_rates
+
+    !> xi = W(phi) in place for the HEATED_VECTOR x HEATED_GROUPS values of
+    !> a heated sweep (lambert_block in blocks of W_BLOCK, the last one
+    !> padded): each value's bits are those of the same phi at a site.
+    pure subroutine solve_lanes_xi(phi)
+        real(dp), intent(inout) :: phi(HEATED_VECTOR * HEATED_GROUPS)
+        real(dp), dimension(W_BLOCK) :: bphi, bxi, be, bie
+        integer :: first, m
+
+        do first = 1, size(phi), W_BLOCK
+            m = min(W_BLOCK, size(phi) - first + 1)
+            bphi = 0.0_dp
+            bphi(1:m) = phi(first:first + m - 1)
+            call lambert_block(bphi, bxi, be, bie)
+            phi(first:first + m - 1) = bxi(1:m)
+        end do
+    end subroutine solve_lanes_xi
 
     !> Stable counting sort of lanes by velocity: the lanes of velocity j
     !> are by_velocity(first(j):first(j + 1) - 1), in their own order.
@@ -677,7 +698,7 @@ contains
         ! repeats its first lane), how many are real, ring slot, decay0.
         integer :: wait_lane(HEATED_VECTOR, HEATED_GROUPS), wait_real(HEATED_GROUPS)
         integer :: wait_slot(HEATED_GROUPS)
-        real(dp) :: wait_decay0(HEATED_GROUPS)
+        real(dp) :: wait_decay0(HEATED_GROUPS), wait_c(HEATED_GROUPS)
         integer :: order(n), first(nv + 1), by_velocity(nl), niso, nwait, nheated
         integer :: n2, j, m, s, c, k
         logical :: heated
@@ -758,6 +779,7 @@ contains
                     wait_real(nwait) = k
                     wait_slot(nwait) = s
                     wait_decay0(nwait) = decay0
+                    wait_c(nwait) = heat_coef * v(j)**2
                     if (nwait == HEATED_GROUPS) call sweep_waiting()
                 end do
             else
@@ -786,7 +808,7 @@ contains
         !> interact) and scatter their real lanes' results.
         subroutine sweep_waiting()
             real(dp), dimension(HEATED_VECTOR, HEATED_GROUPS) :: bd, bw, be, bps, bpxs, &
-                                                                 bnc, bs2, bxs, bxm
+                                                                 bnc, bs2, bxs, bxm, bximax
             integer :: q, kk
 
             do q = nwait + 1, HEATED_GROUPS
@@ -794,6 +816,7 @@ contains
                 wait_real(q) = 0
                 wait_slot(q) = wait_slot(1)
                 wait_decay0(q) = wait_decay0(1)
+                wait_c(q) = wait_c(1)
             end do
             do q = 1, HEATED_GROUPS
                 bd(:, q) = d(wait_lane(:, q))
@@ -802,6 +825,11 @@ contains
             end do
             call sweep_heated(n2, zs, ss, bd, bw, be, nslot, wait_slot, rate_ratio, &
                               rate_decay, rate_xi, bps, bpxs, bnc, bs2, bxs, bxm)
+            ! the largest xi, that of the steepest contact site
+            do q = 1, HEATED_GROUPS
+                bximax(:, q) = wait_c(q) * bxm(:, q)
+            end do
+            call solve_lanes_xi(bximax)
             do q = 1, HEATED_GROUPS
                 kk = wait_real(q)
                 fn(wait_lane(1:kk, q)) = bps(1:kk, q)
@@ -809,7 +837,7 @@ contains
                 nc(wait_lane(1:kk, q)) = bnc(1:kk, q)
                 s2(wait_lane(1:kk, q)) = bs2(1:kk, q)
                 xisum(wait_lane(1:kk, q)) = bxs(1:kk, q)
-                ximax(wait_lane(1:kk, q)) = bxm(1:kk, q)
+                ximax(wait_lane(1:kk, q)) = bximax(1:kk, q)
             end do
             nwait = 0
         end subroutine sweep_waiting
