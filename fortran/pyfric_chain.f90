@@ -25,9 +25,16 @@
 !>     velocity only, so each lane carries its own pair and all isothermal
 !>     lanes form one list, swept LANE_BLOCK at a time with the block's
 !>     state in registers (sweep_isothermal).
-!>   - Heated: the rates depend on the site as well, so one sweep carries
-!>     one velocity and its lanes (sweep_lanes), after one computation of
-!>     that velocity's per-site rates.
+!>   - Heated: the rates depend on the site as well.  A velocity's
+!>     per-site rates are computed once, for all its lanes and only at the
+!>     sites one of them can touch (site_rates: the consistency solves of
+!>     pyfric_thermal in blocks, which also give exp(-xi) and exp(xi)),
+!>     and its lanes go in vectors of HEATED_VECTOR that share them;
+!>     HEATED_GROUPS vectors, of the same or of neighbouring velocities,
+!>     are swept at a time with their state in registers (sweep_heated).
+!>     A caller that evaluates the same velocities many times (load
+!>     control) computes the rates once (velocity_rates) and passes them
+!>     back (steady_lanes_rated): the kernel keeps no state.
 !> Every lane runs the same arithmetic whatever its neighbours, so a case
 !> gives the same bits alone or in any grid.
 !>
@@ -37,7 +44,8 @@
 !>
 !> Subnormal numbers: a free compression decays geometrically and would
 !> pass through the subnormal range, where each operation costs ~100
-!> cycles on x86.  The drivers (steady_lanes, steady_profile) therefore run
+!> cycles on x86.  The drivers (steady_lanes, steady_lanes_rated,
+!> velocity_rates, steady_profile) therefore run
 !> with IEEE underflow set to flush-to-zero where the processor supports
 !> it; Fortran restores the caller's mode when they return.  A compression
 !> below 2.2e-308 m is zero for every purpose here, so no result changes;
@@ -54,7 +62,7 @@ module pyfric_chain
     use, intrinsic :: ieee_arithmetic, only: ieee_support_underflow_control, &
                                              ieee_set_underflow_mode
     use pyfric_kinds, only: dp
-    use pyfric_thermal, only: solve_consistency
+    use pyfric_thermal, only: lambert_block, W_BLOCK
     implicit none
     private
     ! Lanes per block of the isothermal sweep: 32 doubles are four AVX-512
@@ -64,9 +72,20 @@ module pyfric_chain
     ! benchmark grid: 16 lanes 0.29 ns, 24 0.28, 32 0.27 per site update,
     ! 8 lanes 2.1 (latency-bound).
     integer, parameter :: LANE_BLOCK = 32
+    ! Heated lanes (sweep_heated): a velocity's lanes in vectors of
+    ! HEATED_VECTOR (one AVX-512 register per quantity; the lanes of a
+    ! vector share their velocity's per-site rates), HEATED_GROUPS vectors
+    ! per sweep.  A lane carries eight quantities, so three vectors about
+    ! fill the 32 registers and hide the latency of a site (measured on the
+    ! Fig 14 grid: 2 groups 4 % slower, 4 groups much slower, spilling).
+    ! A velocity with m lanes takes ceil(m/8) vectors (21 lanes: 24
+    ! slots).  Any vector width gives the same numbers; only the speed
+    ! differs.
+    integer, parameter :: HEATED_VECTOR = 8
+    integer, parameter :: HEATED_GROUPS = 3
 
     ! The drivers behind pyfric._kernels; everything else is their detail.
-    public :: steady_lanes, steady_profile
+    public :: steady_lanes, steady_lanes_rated, velocity_rates, steady_profile
 
 contains
 
@@ -243,46 +262,106 @@ contains
         end do
     end subroutine sweep_isothermal
 
-    !> Heated steady state for one velocity and nd indentations (lanes).
+    !> Heated steady state of HEATED_GROUPS vectors of HEATED_VECTOR lanes:
+    !> lane (l, k) has indentation d(l, k) and starts from compression w0
+    !> and decay factor ec0 (start_state); the lanes of vector k share one
+    !> velocity, whose per-site rates are column slot(k) of ratio, decay
+    !> and xi (tau/dt, the decay factor a contact hands on, and xi at each
+    !> visited site; site_rates).  n must be even: an odd profile gets a
+    !> site appended that no lane touches (z = huge), whose free step
+    !> changes only the final compression, which is not an output.
+    !> Outputs per lane: ps, pxs, nc, s2 as sweep_block; xs = sum of xi
+    !> and s2max = max of slope**2 over contact sites (0 without contact).
+    !> The largest xi is that of the steepest contact site, since xi
+    !> increases with s^2 (the caller solves it for s2max: the same phi,
+    !> hence the same bits, as at that site); the maximum of s^2 needs
+    !> no register per vector for xi, which the sweep is short of.
     !>
-    !> zs, ss: profile and slopes in visiting order; ratio(i), xi(i): tau/dt
-    !> and the dimensionless temperature rise at the i-th visited site when
-    !> it is in contact; decay(i): the decay factor a lane takes from a
-    !> contact there; decay0: that of material that has not touched
-    !> (ambient viscosity).
-    !> Outputs per lane: ps, pxs, nc, s2 as sweep_block; xisum and ximax =
-    !> sum and max of xi over contact sites.
-    pure subroutine sweep_lanes(n, zs, ss, periodic, nd, d, ratio, decay, xi, &
-                                decay0, ps, pxs, nc, s2, xisum, ximax)
-        integer, intent(in) :: n, nd
-        real(dp), intent(in) :: zs(n), ss(n), d(nd)
-        real(dp), intent(in) :: ratio(n), decay(n), xi(n), decay0
-        logical, intent(in) :: periodic
-        real(dp), intent(out) :: ps(nd), pxs(nd), nc(nd), s2(nd)
-        real(dp), intent(out) :: xisum(nd), ximax(nd)
-        real(dp) :: w(nd), ec(nd), p, c
-        integer :: step, l
+    !> This is kelvin_step, written so that gfortran 12 keeps the 8 x 3
+    !> vectors of lane state in registers with masked adds: a statement
+    !> x = merge(y, x, m) (a value kept where the lane is free) becomes a
+    !> masked store to memory with a branch on an empty mask, so every
+    !> quantity is updated from one copy of the state into the other
+    !> (a -> b at odd sites, b -> a at even ones) and the loop body appears
+    !> twice.  Each quantity is that of kelvin_step to the bit: a sum that
+    !> keeps its value where the lane is free is the sum that adds 0
+    !> there, since the sums are never -0.  Fixed sizes, as in sweep_block;
+    !> the lanes of a vector share their velocity's rates, read once per
+    !> site.
+    pure subroutine sweep_heated(n, zs, ss, d, w0, ec0, nslot, slot, ratio, decay, xi, &
+                                 ps, pxs, nc, s2, xs, s2max)
+        integer, intent(in) :: n, nslot, slot(HEATED_GROUPS)
+        real(dp), intent(in) :: zs(n), ss(n)
+        real(dp), intent(in), dimension(HEATED_VECTOR, HEATED_GROUPS) :: d, w0, ec0
+        real(dp), intent(in), dimension(n, nslot) :: ratio, decay, xi
+        real(dp), intent(out), dimension(HEATED_VECTOR, HEATED_GROUPS) :: ps, pxs, nc, s2, &
+                                                                             xs, s2max
+        real(dp), dimension(HEATED_VECTOR, HEATED_GROUPS) :: aw, ae, aps, apx, anc, as2, axs, &
+                                                              axm, bw, be, bps, bpx, bnc, &
+                                                              bs2, bxs, bxm
+        real(dp) :: g, wf, p, si, si2, r, de, x
+        logical :: m
+        integer :: step, l, k
 
-        ps = 0.0_dp
-        pxs = 0.0_dp
-        nc = 0.0_dp
-        s2 = 0.0_dp
-        xisum = 0.0_dp
-        ximax = 0.0_dp
-        call start_state(periodic, d - zs(n), decay(n), decay0, w, ec)
-        do step = 1, n
-            do l = 1, nd
-                call kelvin_step(d(l) - zs(step), ratio(step), decay(step), &
-                                 w(l), ec(l), p, c)
-                ps(l) = ps(l) + p
-                pxs(l) = pxs(l) + p * ss(step)
-                nc(l) = nc(l) + c
-                s2(l) = s2(l) + c * (ss(step) * ss(step))
-                xisum(l) = xisum(l) + c * xi(step)
-                ximax(l) = max(ximax(l), c * xi(step))
+        aw = w0
+        ae = ec0
+        aps = 0.0_dp
+        apx = 0.0_dp
+        anc = 0.0_dp
+        as2 = 0.0_dp
+        axs = 0.0_dp
+        axm = 0.0_dp
+        do step = 1, n - 1, 2
+            si = ss(step)
+            si2 = si * si
+            do k = 1, HEATED_GROUPS
+                r = ratio(step, slot(k))
+                de = decay(step, slot(k))
+                x = xi(step, slot(k))
+                do l = 1, HEATED_VECTOR
+                    g = d(l, k) - zs(step)
+                    wf = aw(l, k) * ae(l, k)
+                    m = g > wf
+                    p = max(g + r * (g - aw(l, k)), 0.0_dp)
+                    bw(l, k) = merge(g, wf, m)
+                    be(l, k) = merge(de, ae(l, k), m)
+                    bps(l, k) = merge(aps(l, k) + p, aps(l, k), m)
+                    bpx(l, k) = merge(apx(l, k) + p * si, apx(l, k), m)
+                    bnc(l, k) = merge(anc(l, k) + 1.0_dp, anc(l, k), m)
+                    bs2(l, k) = merge(as2(l, k) + si2, as2(l, k), m)
+                    bxs(l, k) = merge(axs(l, k) + x, axs(l, k), m)
+                    bxm(l, k) = merge(max(axm(l, k), si2), axm(l, k), m)
+                end do
+            end do
+            si = ss(step + 1)
+            si2 = si * si
+            do k = 1, HEATED_GROUPS
+                r = ratio(step + 1, slot(k))
+                de = decay(step + 1, slot(k))
+                x = xi(step + 1, slot(k))
+                do l = 1, HEATED_VECTOR
+                    g = d(l, k) - zs(step + 1)
+                    wf = bw(l, k) * be(l, k)
+                    m = g > wf
+                    p = max(g + r * (g - bw(l, k)), 0.0_dp)
+                    aw(l, k) = merge(g, wf, m)
+                    ae(l, k) = merge(de, be(l, k), m)
+                    aps(l, k) = merge(bps(l, k) + p, bps(l, k), m)
+                    apx(l, k) = merge(bpx(l, k) + p * si, bpx(l, k), m)
+                    anc(l, k) = merge(bnc(l, k) + 1.0_dp, bnc(l, k), m)
+                    as2(l, k) = merge(bs2(l, k) + si2, bs2(l, k), m)
+                    axs(l, k) = merge(bxs(l, k) + x, bxs(l, k), m)
+                    axm(l, k) = merge(max(bxm(l, k), si2), bxm(l, k), m)
+                end do
             end do
         end do
-    end subroutine sweep_lanes
+        ps = aps
+        pxs = apx
+        nc = anc
+        s2 = as2
+        xs = axs
+        s2max = axm
+    end subroutine sweep_heated
 
     !> One case (indentation d), keeping the state of every site, all in
     !> visiting order: compression w(i) (the deformed surface is d - w
@@ -322,46 +401,133 @@ contains
         end if
     end subroutine check_chain_args
 
-    !> Per-site rates for one velocity (docs/model.md section 4), for the sites
-    !> whose forward slopes are `slope` (in any order; the outputs follow
-    !> it).  Without heating every site has the ambient tau/dt and decay
-    !> factor and xi = 0.  With heating, a contact site of slope s has
-    !> xi = W(heat_coef v^2 s^2) and eta = eta0 exp(-xi); the decay factor
-    !> a lane takes from it is that site's ("carried") or the ambient one
-    !> ("ambient").  The solves happen once per velocity and serve every
-    !> indentation of the batch.  heated is false when the result is the
+    !> Per-site rates for one velocity (docs/model.md section 4), for the n
+    !> sites of heights zs and forward slopes `slope` (in any order; the
+    !> outputs follow it).  Without heating every site has the ambient
+    !> tau/dt and decay factor and xi = 0.  With heating, a contact site of
+    !> slope s has xi = W(heat_coef v^2 s^2) and eta = eta0 exp(-xi), so
+    !> tau/dt = r0 exp(-xi) (r0 the ambient value) and the decay factor
+    !> exp(-dt/tau) = exp(-exp(xi)/r0); lambert_block gives both exp(-xi)
+    !> and exp(xi) with xi.  The decay factor a lane takes from the site is
+    !> that ("carried") or the ambient one ("ambient").  Only sites that
+    !> some lane can touch need this: contact needs g = d - zs > 0, so the
+    !> sites with zs >= dmax (the largest indentation of the velocity) are
+    !> left at the ambient values; a site's rates never depend on dmax or
+    !> on the other sites.  heated is false when the result is the
     !> isothermal model exactly.
-    pure subroutine site_rates(n, slope, v, dx, shear_modulus, viscosity, &
-                               heat_coef, ambient, ratio, decay, xi, decay0, &
-                               heated)
+    pure subroutine site_rates(n, zs, slope, dmax, v, dx, shear_modulus, viscosity, &
+                               heat_coef, ambient, ratio, decay, xi, decay0, heated)
         integer, intent(in) :: n
-        real(dp), intent(in) :: slope(n), v, dx, shear_modulus, viscosity
+        real(dp), intent(in) :: zs(n), slope(n), dmax, v, dx, shear_modulus, viscosity
         real(dp), intent(in) :: heat_coef
         logical, intent(in) :: ambient
         real(dp), intent(out) :: ratio(n), decay(n), xi(n), decay0
         logical, intent(out) :: heated
-        real(dp) :: r0
-        integer :: st
+        real(dp), dimension(W_BLOCK) :: bz, bs, bxi, bratio, bdecay
+        real(dp) :: r0, c
+        integer :: first, last, m
 
         call rates_isothermal(v, dx, shear_modulus, viscosity, r0, decay0)
-        if (heat_coef > 0.0_dp .and. v > 0.0_dp) then
-            call solve_consistency(n, heat_coef * v**2 * slope**2, xi, st)
-            call rates_isothermal(v, dx, shear_modulus, viscosity * exp(-xi), &
-                                  ratio, decay)
-            ! A site whose tau equals the ambient one takes the ambient
-            ! decay factor itself: the vectorised exp above may differ from
-            ! the scalar one in the last bit, and negligible heating must
-            ! give the isothermal numbers exactly.
-            where (ratio == r0) decay = decay0
-            if (ambient) decay = decay0
-            heated = any(xi /= 0.0_dp) .or. any(decay /= decay0)
-        else
+        heated = .false.
+        if (.not. (heat_coef > 0.0_dp .and. v > 0.0_dp)) then
             xi = 0.0_dp
             ratio = r0
             decay = decay0
-            heated = .false.
+            return
         end if
+        c = heat_coef * v**2
+        do first = 1, n - W_BLOCK + 1, W_BLOCK
+            last = first + W_BLOCK - 1
+            call block_rates(zs(first:last), slope(first:last), dmax, c, r0, decay0, ambient, &
+                             xi(first:last), ratio(first:last), decay(first:last))
+        end do
+        first = n - mod(n, W_BLOCK) + 1
+        if (first <= n) then
+            ! the last, partial block, padded with sites no lane touches
+            m = n - first + 1
+            bz = dmax
+            bs = 0.0_dp
+            bz(1:m) = zs(first:n)
+            bs(1:m) = slope(first:n)
+            call block_rates(bz, bs, dmax, c, r0, decay0, ambient, bxi, bratio, bdecay)
+            xi(first:n) = bxi(1:m)
+            ratio(first:n) = bratio(1:m)
+            decay(first:n) = bdecay(1:m)
+        end if
+        ! (xi = 0 gives exp(-xi) = 1, hence the ambient rates)
+        heated = any(xi /= 0.0_dp)
     end subroutine site_rates
+
+    !> site_rates for one block of sites (heights bz, slopes bs), phi =
+    !> c s^2; a block with no site below dmax takes the ambient values
+    !> (xi = 0, ratio = r0, decay = decay0).
+    pure subroutine block_rates(bz, bs, dmax, c, r0, decay0, ambient, bxi, bratio, bdecay)
+        real(dp), intent(in) :: bz(W_BLOCK), bs(W_BLOCK), dmax, c, r0, decay0
+        logical, intent(in) :: ambient
+        real(dp), intent(out) :: bxi(W_BLOCK), bratio(W_BLOCK), bdecay(W_BLOCK)
+        real(dp), dimension(W_BLOCK) :: phi, e, inv_e
+        real(dp) :: inv_r0
+        integer :: j, ntouch
+
+        ! (a count rather than any(), which exits early and does not
+        ! vectorise)
+        ntouch = 0
+        do j = 1, W_BLOCK
+            ntouch = ntouch + merge(1, 0, bz(j) < dmax)
+        end do
+        if (ntouch == 0) then
+            bxi = 0.0_dp
+            bratio = r0
+            bdecay = decay0
+            return
+        end if
+        do j = 1, W_BLOCK
+            phi(j) = c * bs(j)**2
+        end do
+        call lambert_block(phi, bxi, e, inv_e)
+        do j = 1, W_BLOCK
+            bratio(j) = r0 * e(j)
+        end do
+        ! exp(-dt/tau) = exp(-exp(xi)/r0); dt/tau > 230: relaxation is
+        ! complete within one step (as in rates_isothermal; heating only
+        ! shortens tau, so r0 <= 1/230 settles the whole block).  A site
+        ! whose tau/dt is the ambient one takes the ambient decay factor
+        ! itself, so that negligible heating gives the isothermal numbers
+        ! exactly.
+        bdecay = decay0
+        if (.not. ambient) then
+            bdecay = 0.0_dp
+            if (r0 > 1.0_dp / 230.0_dp) then
+                inv_r0 = 1.0_dp / r0
+                ! (not unrolled: the unrolled loop calls the scalar exp)
+                !GCC$ unroll 1
+                do j = 1, W_BLOCK
+                    bdecay(j) = merge(exp(-(inv_r0 * inv_e(j))), 0.0_dp, &
+                                      bratio(j) > 1.0_dp / 230.0_dp)
+                end do
+            end if
+            do j = 1, W_BLOCK
+                bdecay(j) = merge(decay0, bdecay(j), bratio(j) == r0)
+            end do
+        end if
+    end subroutine block_rates
+
+    !> xi = W(phi) in place for the HEATED_VECTOR x HEATED_GROUPS values of
+    !> a heated sweep (lambert_block in blocks of W_BLOCK, the last one
+    !> padded): each value's bits are those of the same phi at a site.
+    pure subroutine solve_lanes_xi(phi)
+        real(dp), intent(inout) :: phi(HEATED_VECTOR * HEATED_GROUPS)
+        real(dp), dimension(W_BLOCK) :: bphi, bxi, be, bie
+        integer :: first, m
+
+        do first = 1, size(phi), W_BLOCK
+            m = min(W_BLOCK, size(phi) - first + 1)
+            bphi = 0.0_dp
+            bphi(1:m) = phi(first:first + m - 1)
+            call lambert_block(bphi, bxi, be, bie)
+            phi(first:first + m - 1) = bxi(1:m)
+        end do
+    end subroutine solve_lanes_xi
 
     !> Stable counting sort of lanes by velocity: the lanes of velocity j
     !> are by_velocity(first(j):first(j + 1) - 1), in their own order.
@@ -396,9 +562,11 @@ contains
     !> The lanes are grouped by velocity (group_lanes): velocities whose
     !> rates are isothermal send all their lanes into one list for
     !> sweep_isothermal; a heated velocity computes its per-site rates once
-    !> (site_rates, the consistency solves) and sweeps its own lanes
-    !> (sweep_lanes).  A lane's result depends only on its own (d, v), so
-    !> it is the same bits in any set of lanes and in any order.
+    !> (site_rates, the consistency solves) into a ring of HEATED_GROUPS
+    !> columns and queues its lanes as vectors for sweep_heated, which runs
+    !> whenever HEATED_GROUPS vectors wait.  A lane's result depends only
+    !> on its own (d, v), so it is the same bits in any set of lanes and in
+    !> any order.
     subroutine steady_lanes(n, z0, dx, periodic, nv, v, nl, d, lane_v, &
                             shear_modulus, viscosity, heat_coef, ambient, &
                             fn, fxs, nc, s2, xisum, ximax, status)
@@ -409,13 +577,130 @@ contains
         real(dp), intent(out) :: fn(nl), fxs(nl), nc(nl), s2(nl)
         real(dp), intent(out) :: xisum(nl), ximax(nl)
         integer, intent(out) :: status
-        real(dp) :: slope(n), zs(n), ss(n), ratio(n), decay(n), xi(n)
+        ! Per-site rates of the last HEATED_GROUPS heated velocities (a
+        ! ring: a sweep never spans more velocities than it has vectors).
+        real(dp), dimension(n + mod(n, 2), HEATED_GROUPS) :: ring_ratio, ring_decay, ring_xi
+        integer :: no_flags(nv)
+
+        no_flags = 0
+        call run_lanes(n, z0, dx, periodic, nv, v, nl, d, lane_v, shear_modulus, viscosity, &
+                       heat_coef, ambient, .false., HEATED_GROUPS, ring_ratio, ring_decay, &
+                       ring_xi, no_flags, fn, fxs, nc, s2, xisum, ximax, status)
+    end subroutine steady_lanes
+
+    !> steady_lanes with the per-site rates of every velocity given
+    !> (velocity_rates for the same profile and parameters): the same
+    !> bits, without computing them again.  Load control evaluates the same
+    !> velocities many times (docs/model.md section 6).  nr = n + mod(n, 2)
+    !> (status 1 otherwise).
+    subroutine steady_lanes_rated(n, z0, dx, periodic, nv, v, nl, d, lane_v, &
+                                  shear_modulus, viscosity, heat_coef, ambient, &
+                                  nr, ratio, decay, xi, heated, &
+                                  fn, fxs, nc, s2, xisum, ximax, status)
+        integer, intent(in) :: n, nv, nl, lane_v(nl), nr, heated(nv)
+        real(dp), intent(in) :: z0(n), dx, v(nv), d(nl)
+        real(dp), intent(in) :: shear_modulus, viscosity, heat_coef
+        real(dp), intent(in), dimension(nr, nv) :: ratio, decay, xi
+        logical, intent(in) :: periodic, ambient
+        real(dp), intent(out) :: fn(nl), fxs(nl), nc(nl), s2(nl)
+        real(dp), intent(out) :: xisum(nl), ximax(nl)
+        integer, intent(out) :: status
+
+        if (nr /= n + mod(n, 2)) then
+            fn = 0.0_dp
+            fxs = 0.0_dp
+            nc = 0.0_dp
+            s2 = 0.0_dp
+            xisum = 0.0_dp
+            ximax = 0.0_dp
+            status = 1
+            return
+        end if
+        call run_lanes(n, z0, dx, periodic, nv, v, nl, d, lane_v, shear_modulus, viscosity, &
+                       heat_coef, ambient, .true., nv, ratio, decay, xi, heated, &
+                       fn, fxs, nc, s2, xisum, ximax, status)
+    end subroutine steady_lanes_rated
+
+    !> Per-site rates of every velocity (site_rates at every site, in
+    !> visiting order with the padding site of sweep_heated; heated(j) = 1
+    !> where velocity j is heated), for steady_lanes_rated.  nr = n +
+    !> mod(n, 2); status as steady_lanes.
+    subroutine velocity_rates(n, z0, dx, periodic, nv, v, shear_modulus, viscosity, &
+                              heat_coef, ambient, nr, ratio, decay, xi, heated, status)
+        integer, intent(in) :: n, nv, nr
+        real(dp), intent(in) :: z0(n), dx, v(nv), shear_modulus, viscosity, heat_coef
+        logical, intent(in) :: periodic, ambient
+        real(dp), intent(out), dimension(nr, nv) :: ratio, decay, xi
+        integer, intent(out) :: heated(nv)
+        integer, intent(out) :: status
+        real(dp) :: slope(n), zs(n), ss(n), r0, decay0
+        integer :: order(n), j
+        logical :: hot
+
+        ratio = 0.0_dp
+        decay = 0.0_dp
+        xi = 0.0_dp
+        heated = 0
+        call check_chain_args(n, 1, dx, shear_modulus, viscosity, heat_coef, status)
+        if (status == 0 .and. (nv < 1 .or. nr /= n + mod(n, 2))) status = 1
+        if (status /= 0) return
+        if (any(.not. (v >= 0.0_dp))) then
+            status = 2
+            return
+        end if
+        if (ieee_support_underflow_control(dx)) &
+            call ieee_set_underflow_mode(gradual=.false.)
+        call forward_slopes(n, z0, dx, periodic, slope)
+        call sweep_order(n, z0, periodic, order)
+        zs = z0(order)
+        ss = slope(order)
+        do j = 1, nv
+            call rates_isothermal(v(j), dx, shear_modulus, viscosity, r0, decay0)
+            if (decay0 >= 1.0_dp) then
+                status = 3  ! as in steady_lanes
+                return
+            end if
+            ! every site: the indentations of later calls are not known
+            call site_rates(n, zs, ss, huge(1.0_dp), v(j), dx, shear_modulus, viscosity, &
+                            heat_coef, ambient, ratio(1:n, j), decay(1:n, j), xi(1:n, j), &
+                            decay0, hot)
+            if (hot) heated(j) = 1
+        end do
+    end subroutine velocity_rates
+
+    !> The driver behind steady_lanes (given = .false.: it computes each
+    !> heated velocity's rates into the ring rate_ratio, rate_decay,
+    !> rate_xi of nslot = HEATED_GROUPS columns) and steady_lanes_rated
+    !> (given = .true.: column j holds velocity j's rates, heated_given(j)
+    !> says whether it is heated; nothing is written to them).  The rate
+    !> arrays have no INTENT so that one driver serves both.
+    subroutine run_lanes(n, z0, dx, periodic, nv, v, nl, d, lane_v, &
+                         shear_modulus, viscosity, heat_coef, ambient, &
+                         given, nslot, rate_ratio, rate_decay, rate_xi, heated_given, &
+                         fn, fxs, nc, s2, xisum, ximax, status)
+        integer, intent(in) :: n, nv, nl, lane_v(nl), nslot, heated_given(nv)
+        logical, intent(in) :: given
+        real(dp), dimension(n + mod(n, 2), nslot) :: rate_ratio, rate_decay, rate_xi
+        real(dp), intent(in) :: z0(n), dx, v(nv), d(nl)
+        real(dp), intent(in) :: shear_modulus, viscosity, heat_coef
+        logical, intent(in) :: periodic, ambient
+        real(dp), intent(out) :: fn(nl), fxs(nl), nc(nl), s2(nl)
+        real(dp), intent(out) :: xisum(nl), ximax(nl)
+        integer, intent(out) :: status
+        ! Visiting order, padded to an even length for sweep_heated.
+        real(dp) :: slope(n), zs(n + mod(n, 2)), ss(n + mod(n, 2))
         real(dp) :: r0, decay0
         ! The isothermal list: its lanes' indentations and rates, the lane
         ! each entry stands for, and the sweep's outputs.
         real(dp) :: ld(nl), lr(nl), le(nl), lps(nl), lpxs(nl), lnc(nl), ls2(nl)
         integer :: iso_lane(nl)
-        integer :: order(n), first(nv + 1), by_velocity(nl), niso, j, m
+        ! Heated vectors waiting for a sweep: their lanes (a partial vector
+        ! repeats its first lane), how many are real, ring slot, decay0.
+        integer :: wait_lane(HEATED_VECTOR, HEATED_GROUPS), wait_real(HEATED_GROUPS)
+        integer :: wait_slot(HEATED_GROUPS)
+        real(dp) :: wait_decay0(HEATED_GROUPS), wait_c(HEATED_GROUPS)
+        integer :: order(n), first(nv + 1), by_velocity(nl), niso, nwait, nheated
+        integer :: n2, j, m, s, c, k
         logical :: heated
 
         fn = 0.0_dp
@@ -440,11 +725,24 @@ contains
             call ieee_set_underflow_mode(gradual=.false.)
         call forward_slopes(n, z0, dx, periodic, slope)
         call sweep_order(n, z0, periodic, order)
-        zs = z0(order)
-        ss = slope(order)
+        n2 = n + mod(n, 2)
+        zs(1:n) = z0(order)
+        ss(1:n) = slope(order)
+        if (n2 > n) then
+            ! the site no lane touches (see sweep_heated)
+            zs(n2) = huge(1.0_dp)
+            ss(n2) = 0.0_dp
+            if (.not. given) then
+                rate_ratio(n2, :) = 0.0_dp
+                rate_decay(n2, :) = 0.0_dp
+                rate_xi(n2, :) = 0.0_dp
+            end if
+        end if
         call group_lanes(nv, nl, lane_v, first, by_velocity)
 
         niso = 0
+        nwait = 0
+        nheated = 0
         do j = 1, nv
             m = first(j + 1) - first(j)
             if (m == 0) cycle
@@ -458,12 +756,32 @@ contains
             end if
             ! Only a heated velocity needs rates per site; skipping them
             ! otherwise keeps the cost of a velocity O(lanes), not O(n).
-            heated = .false.
-            if (heat_coef > 0.0_dp .and. v(j) > 0.0_dp) &
-                call site_rates(n, ss, v(j), dx, shear_modulus, viscosity, &
-                                heat_coef, ambient, ratio, decay, xi, decay0, heated)
+            if (given) then
+                s = j
+                heated = heated_given(j) /= 0
+            else
+                heated = .false.
+                s = mod(nheated, HEATED_GROUPS) + 1
+                if (heat_coef > 0.0_dp .and. v(j) > 0.0_dp) &
+                    call site_rates(n, zs(1:n), ss(1:n), &
+                                    maxval(d(by_velocity(first(j):first(j + 1) - 1))), &
+                                    v(j), dx, shear_modulus, viscosity, heat_coef, ambient, &
+                                    rate_ratio(1:n, s), rate_decay(1:n, s), rate_xi(1:n, s), &
+                                    decay0, heated)
+            end if
             if (heated) then
-                call sweep_velocity(by_velocity(first(j):first(j + 1) - 1), m)
+                nheated = nheated + 1
+                do c = first(j), first(j + 1) - 1, HEATED_VECTOR
+                    nwait = nwait + 1
+                    k = min(HEATED_VECTOR, first(j + 1) - c)
+                    wait_lane(:, nwait) = by_velocity(c)
+                    wait_lane(1:k, nwait) = by_velocity(c:c + k - 1)
+                    wait_real(nwait) = k
+                    wait_slot(nwait) = s
+                    wait_decay0(nwait) = decay0
+                    wait_c(nwait) = heat_coef * v(j)**2
+                    if (nwait == HEATED_GROUPS) call sweep_waiting()
+                end do
             else
                 iso_lane(niso + 1:niso + m) = by_velocity(first(j):first(j + 1) - 1)
                 ld(niso + 1:niso + m) = d(iso_lane(niso + 1:niso + m))
@@ -472,9 +790,10 @@ contains
                 niso = niso + m
             end if
         end do
-        call sweep_isothermal(n, zs, ss, periodic, niso, ld(1:niso), lr(1:niso), &
-                              le(1:niso), lps(1:niso), lpxs(1:niso), lnc(1:niso), &
-                              ls2(1:niso))
+        if (nwait > 0) call sweep_waiting()
+        call sweep_isothermal(n, zs(1:n), ss(1:n), periodic, niso, ld(1:niso), &
+                              lr(1:niso), le(1:niso), lps(1:niso), lpxs(1:niso), &
+                              lnc(1:niso), ls2(1:niso))
         fn(iso_lane(1:niso)) = lps(1:niso)
         fxs(iso_lane(1:niso)) = lpxs(1:niso)
         nc(iso_lane(1:niso)) = lnc(1:niso)
@@ -484,22 +803,45 @@ contains
 
     contains
 
-        !> The m lanes `lanes` of one heated velocity, with the per-site
-        !> rates just computed; results scattered back to those lanes.
-        subroutine sweep_velocity(lanes, m)
-            integer, intent(in) :: m, lanes(m)
-            real(dp) :: ps(m), pxs(m), cs(m), ss2(m), xs(m), xm(m)
+        !> Sweep the nwait waiting vectors (a partial set is filled with
+        !> copies of the first, whose results are discarded: lanes never
+        !> interact) and scatter their real lanes' results.
+        subroutine sweep_waiting()
+            real(dp), dimension(HEATED_VECTOR, HEATED_GROUPS) :: bd, bw, be, bps, bpxs, &
+                                                                 bnc, bs2, bxs, bxm, bximax
+            integer :: q, kk
 
-            call sweep_lanes(n, zs, ss, periodic, m, d(lanes), ratio, decay, xi, &
-                             decay0, ps, pxs, cs, ss2, xs, xm)
-            fn(lanes) = ps
-            fxs(lanes) = pxs
-            nc(lanes) = cs
-            s2(lanes) = ss2
-            xisum(lanes) = xs
-            ximax(lanes) = xm
-        end subroutine sweep_velocity
-    end subroutine steady_lanes
+            do q = nwait + 1, HEATED_GROUPS
+                wait_lane(:, q) = wait_lane(:, 1)
+                wait_real(q) = 0
+                wait_slot(q) = wait_slot(1)
+                wait_decay0(q) = wait_decay0(1)
+                wait_c(q) = wait_c(1)
+            end do
+            do q = 1, HEATED_GROUPS
+                bd(:, q) = d(wait_lane(:, q))
+                call start_state(periodic, bd(:, q) - zs(n), rate_decay(n, wait_slot(q)), &
+                                 wait_decay0(q), bw(:, q), be(:, q))
+            end do
+            call sweep_heated(n2, zs, ss, bd, bw, be, nslot, wait_slot, rate_ratio, &
+                              rate_decay, rate_xi, bps, bpxs, bnc, bs2, bxs, bxm)
+            ! the largest xi, that of the steepest contact site
+            do q = 1, HEATED_GROUPS
+                bximax(:, q) = wait_c(q) * bxm(:, q)
+            end do
+            call solve_lanes_xi(bximax)
+            do q = 1, HEATED_GROUPS
+                kk = wait_real(q)
+                fn(wait_lane(1:kk, q)) = bps(1:kk, q)
+                fxs(wait_lane(1:kk, q)) = bpxs(1:kk, q)
+                nc(wait_lane(1:kk, q)) = bnc(1:kk, q)
+                s2(wait_lane(1:kk, q)) = bs2(1:kk, q)
+                xisum(wait_lane(1:kk, q)) = bxs(1:kk, q)
+                ximax(wait_lane(1:kk, q)) = bximax(1:kk, q)
+            end do
+            nwait = 0
+        end subroutine sweep_waiting
+    end subroutine run_lanes
 
     !> One steady state (d, v) with the state of every site (the
     !> computation behind pyfric._kernels.chain_profile): compression w(n)
@@ -529,7 +871,7 @@ contains
             call ieee_set_underflow_mode(gradual=.false.)
         call forward_slopes(n, z0, dx, periodic, slope)
         call sweep_order(n, z0, periodic, order)
-        call site_rates(n, slope(order), v, dx, shear_modulus, viscosity, &
+        call site_rates(n, z0(order), slope(order), d, v, dx, shear_modulus, viscosity, &
                         heat_coef, ambient, ratio, decay, xs, decay0, heated)
         if (decay0 >= 1.0_dp) then
             status = 3  ! as in steady_lanes

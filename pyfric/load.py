@@ -54,6 +54,7 @@ from .contact import (
     _check_velocity,
     _grid_axis,
     _run_lanes,
+    _velocity_rates,
 )
 from .prony import PronyMaterial
 
@@ -173,7 +174,10 @@ def steady_state_at_load(
     rare case it does not bound the root), with a bisection step whenever
     three steps have not halved the bracket.  Each iteration is one call
     of the chain kernel for the cases still iterating, so a case's result
-    never depends on the others.  Without heating the grid of the
+    never depends on the others.  With heating, the per-site viscosities
+    (consistency solves) of every velocity depend on v0 and the slopes,
+    not on d: they are computed once, before the first iteration, and
+    passed to every call (the same numbers as computing them in each).  Without heating the grid of the
     benchmark (16 loads from light to full contact x 32 speeds, N = 5000)
     takes about 4.5 evaluations per case on average, at most 8.
     """
@@ -193,9 +197,12 @@ def steady_state_at_load(
     target = np.tile(load, v.size)
     lane_v = np.repeat(np.arange(1, v.size + 1, dtype=np.int32), load.size)  # 1-based
     k = 4.0 * material.shear_modulus * dx
+    # With heating, each velocity's per-site rates are computed once here
+    # rather than in every kernel call (the same bits either way).
+    rates = _velocity_rates(z0, dx, periodic, v, material, mode)
 
     def evaluate(d, lanes):
-        return _run_lanes(z0, dx, periodic, v, d, lane_v[lanes], material, mode)
+        return _run_lanes(z0, dx, periodic, v, d, lane_v[lanes], material, mode, rates)
 
     d, fields, error, evaluations = _illinois(
         evaluate, target, z0.min(), elastic_indentation(z0, k, target), rtol)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from pyfric import PAPER_MATERIAL, Material, cone, contact, surface, thermal
-from reference import assert_state_matches, chain_from_rest
+from reference import assert_state_matches, chain_from_rest, heated_chain_longdouble
 
 H, L, N = 0.5e-6, 0.01, 5000
 DX = L / N
@@ -109,6 +109,46 @@ def test_no_heating_is_the_isothermal_model(rough):
         np.testing.assert_array_equal(res.normal_force, iso.normal_force)
         np.testing.assert_array_equal(res.tangential_force, iso.tangential_force)
         assert np.array_equal(res.contact_count, iso.contact_count)
+
+
+@pytest.mark.parametrize("mode", ["carried", "ambient"])
+def test_heated_chain_agrees_with_long_double(rough, mode):
+    # where heating matters (xi up to ~8 at 20 m/s) and in light contact,
+    # where a total is a sum of few forces: the kernel's rates and sweep in
+    # double against the model evaluated in long double (tests/reference.py)
+    z0 = rough[2]
+    m = PAPER_MATERIAL
+    d = np.array([0.005, 0.5, 5.0]) * H
+    v = np.array([0.02, 2.0, 20.0])
+    res = contact.steady_state(z0, DX, d, v, m, heating=mode)
+    for a in range(d.size):
+        for b in range(v.size):
+            fn, fxs = heated_chain_longdouble(z0, DX, d[a], v[b], m.shear_modulus, m.viscosity,
+                                              m.heat_coefficient, ambient=mode == "ambient")
+            assert res.normal_force[a, b] == pytest.approx(fn, rel=1e-12)
+            assert res.tangential_force[a, b] == pytest.approx(abs(fxs), rel=1e-12)
+
+
+@pytest.mark.parametrize("periodic", [True, False])
+@pytest.mark.parametrize("mode", ["carried", "ambient"])
+def test_precomputed_rates_give_the_same_bits(rough, periodic, mode):
+    # load control computes each velocity's rates once (contact._velocity_rates)
+    # and passes them to every kernel call: any set of lanes, light contact
+    # (few sites touchable) to full, odd n (the padding site), must give
+    # exactly what the kernel computes on its own
+    z0 = rough[3][:1001]
+    v = np.array([0.0, 1e-4, 0.05, 3.0, 20.0])
+    rng = np.random.default_rng(3)
+    d = np.concatenate([[z0.min() + 1e-9, -z0.min()], rng.uniform(-2, 3, 40) * H])
+    lane_v = rng.integers(1, v.size + 1, d.size).astype(np.int32)
+    rates = contact._velocity_rates(z0, DX, periodic, v, PAPER_MATERIAL, mode)
+    for lanes in (np.arange(d.size), np.arange(0, d.size, 7), np.array([5])):
+        own = contact._run_lanes(z0, DX, periodic, v, d[lanes], lane_v[lanes], PAPER_MATERIAL, mode)
+        given = contact._run_lanes(z0, DX, periodic, v, d[lanes], lane_v[lanes], PAPER_MATERIAL,
+                                   mode, rates)
+        for name in own:
+            assert np.array_equal(own[name], given[name], equal_nan=True), name
+    assert contact._velocity_rates(z0, DX, periodic, v, Material(10e6, 1e4), "none") is None
 
 
 def test_heated_grid_is_batch_independent(rough):
