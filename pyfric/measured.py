@@ -35,6 +35,8 @@ from .spectra import (
     _spectrum_values,
     _two_sided_weights,
     fit_self_affine,
+    from_spectrum_rms,
+    grid_wave_numbers,
     power_spectrum,
 )
 
@@ -144,12 +146,17 @@ class Substitute:
         (:func:`pyfric.surface.power_spectrum`, Hann window unless
         periodic).
     rms_height : float
-        RMS height of the profiles in m (the same for every MDR
-        realization: sqrt of the sum of ``spectrum`` over both signs of q).
+        RMS height of the profiles in m.  For "mdr" the value every
+        realization has (random phases only): sqrt of the sum of
+        ``spectrum`` over both signs of q
+        (:func:`pyfric.surface.from_spectrum_rms`); for "profile" the RMS
+        over all the traces.
     rms_slope : float
         The discrete eq 14 RMS slope of the profiles (forward differences,
-        periodic when ``periodic``), the one that normalises mu and vH;
-        the same for every MDR realization.
+        periodic when ``periodic``), the one that normalises mu and vH:
+        for "mdr" the exact value of every realization (Parseval,
+        :func:`pyfric.surface.from_spectrum_rms`), for "profile" over all
+        the traces.
     rms_slope_continuum : float
         The spectrum's slope ``sqrt(sum q^2 C1D dq)`` over both signs of q
         (eq 1, second line): what MDR keeps equal to the 2-D surface's
@@ -295,7 +302,7 @@ def _line_spectrum(topo, window):
 
 def _grid_spectrum(spectrum, n, length):
     """(q_k, C1D(q_k)) on the synthesis grid, through from_spectrum's own evaluation."""
-    q = 2.0 * np.pi / length * np.arange(1, n // 2 + 1)
+    q = grid_wave_numbers(n, length)
     return q, _spectrum_values(spectrum, q)
 
 
@@ -338,6 +345,21 @@ def _trace_profiles(topo, n, length, realizations, label):
         lines = np.array([np.interp(x, x_data, line) for line in lines])
     # d is measured from each profile's mean line (docs/model.md section 6).
     return lines - lines.mean(axis=1, keepdims=True)
+
+
+def trace_rms(profiles, dx, periodic):
+    """RMS height and eq 14 RMS slope over measured traces (R, N), in m and 1.
+
+    The slope by forward differences, round the end only if the traces
+    are periodic.  The ensemble values of ``kind="profile"`` (and of a
+    sweep on such traces).
+    """
+    profiles = np.asarray(profiles, dtype=np.float64)
+    if periodic:
+        steps = np.diff(profiles, axis=1, append=profiles[:, :1])
+    else:
+        steps = np.diff(profiles, axis=1)
+    return float(np.sqrt(np.mean(profiles**2))), float(np.sqrt(np.mean(steps**2)) / dx)
 
 
 def _measured_rms(topo):
@@ -476,6 +498,12 @@ def substitute(
         _surface._root_seed_sequence(seed)  # a bad seed fails before any file is read
 
     topo, path, fmt = _read(topography)
+    return _substitute_of(topo, path, fmt, n=n, length=length, realizations=realizations,
+                          seed=seed, kind=kind, detrend=detrend)
+
+
+def _substitute_of(topo, path, fmt, *, n, length, realizations, seed, kind, detrend):
+    """:func:`substitute` of a topography already read (arguments validated)."""
     label = f"topography file {path}" if path is not None else "the topography"
     topo, undefined, detrend = _prepare(topo, label, detrend)
     dim = topo.dim
@@ -490,7 +518,8 @@ def substitute(
     if kind == "mdr":
         profiles, q, c1d, fit, method = _mdr(topo, window, n, length, realizations, seed, label)
         periodic = True
-        slope = float(np.sqrt(np.mean(_surface.rms_slope(profiles, length / n) ** 2)))
+        # Every realization has these (random phases only), exactly.
+        rms_height, slope = from_spectrum_rms((q, c1d), n, length)
     else:
         if length > sx * (1.0 + 1e-12):
             raise ValueError(
@@ -503,9 +532,7 @@ def substitute(
         c1d = c1d.mean(axis=0)
         fit = None
         method = "the measured trace(s) along x as the rigid profile (not the MDR substitute)"
-        # eq 14's forward differences; round the end only if the trace is periodic
-        steps = np.diff(profiles, axis=1, append=profiles[:, :1]) if periodic else np.diff(profiles, axis=1)
-        slope = float(np.sqrt(np.mean(steps**2)) / (length / n))
+        rms_height, slope = trace_rms(profiles, length / n, periodic)
 
     measured_height, measured_slope = _measured_rms(topo)
     source = SurfaceSource(
@@ -521,7 +548,7 @@ def substitute(
     c1d.setflags(write=False)
     return Substitute(
         profiles=profiles, dx=length / n, length=length, periodic=periodic,
-        spectrum=(q, c1d), rms_height=float(np.sqrt(np.mean(profiles**2))),
-        rms_slope=slope, rms_slope_continuum=_continuum_slope(q, c1d, n, length),
+        spectrum=(q, c1d), rms_height=rms_height, rms_slope=slope,
+        rms_slope_continuum=_continuum_slope(q, c1d, n, length),
         kind=kind, fit=fit, source=source,
     )

@@ -94,6 +94,7 @@ py.install_sources(
     'sweeps/_dataset.py',
     'sweeps/_executors.py',
     'sweeps/_spec.py',
+    'sweeps/_surface_args.py',
     'sweeps/_surfaces.py',
     'sweeps/_sweep.py',
     'sweeps/config.py',

@@ -31,6 +31,7 @@ __all__ = [
     "line_scan_factor",
     "fit_self_affine",
     "SelfAffineFit",
+    "from_spectrum_rms",
 ]
 
 
@@ -194,10 +195,16 @@ def _check_band(q_i, q_f, q_r):
     return q_i, q_f, q_r
 
 
+_CUTOFF_ROUNDING = 1e-12
+
+
 def _power_law(q, hurst, q_i, q_f, c_f, q_r, rolloff="flat"):
     """C_f (q/q_f)**(-1-2H) on [q_r, q_f]; below q_r flat (or ~q for "mdr"); 0 outside [q_i, q_f]."""
     q = np.abs(np.asarray(q, dtype=np.float64))
-    inside = (q >= q_i) & (q <= q_f)
+    # The cut-offs include a wave number that equals them up to rounding:
+    # 2 pi k/L for k = n/2 may exceed pi n/L (eq 8's q_f) by an ulp, and the
+    # Nyquist mode must not drop out for that (e.g. n = 5000, L = 1 cm).
+    inside = (q >= q_i * (1.0 - _CUTOFF_ROUNDING)) & (q <= q_f * (1.0 + _CUTOFF_ROUNDING))
     safe = np.where(inside, q, q_f)  # no 0**negative outside the band
     c = c_f * (np.maximum(safe, q_r) / q_f) ** (-2.0 * hurst - 1.0)
     if rolloff == "mdr":
@@ -313,6 +320,72 @@ def _spectrum_values(spectrum, q, name="spectrum"):
         return np.array(c)
     q_table, c_table = _check_table(spectrum, name)
     return _loglog_interpolate(q_table, c_table, q)
+
+
+def grid_wave_numbers(n, length):
+    """q_k = 2 pi k / L, k = 1 .. n // 2 (1/m): the wave numbers of a synthesis."""
+    return 2.0 * np.pi / length * np.arange(1, n // 2 + 1)
+
+
+def from_spectrum_rms(spectrum, n, length, *, rms_height=None):
+    """RMS height and eq 14 RMS slope of every realization of :func:`~pyfric.surface.from_spectrum`.
+
+    ``from_spectrum(spectrum, n, length, rms_height=rms_height)`` draws only
+    the phases, so every realization has the same two numbers, fixed by the
+    amplitudes ``|B_k|**2 = C1D(q_k) dq`` (Parseval, docs/model.md section 7)::
+
+        h**2     = sum over k = +-1 .. +-(n//2) of C1D(q_k) dq
+        gradz**2 = sum over the same k of C1D(q_k) dq 4 sin(pi k/n)**2 / dx**2
+
+    the second being the discrete slope of eq 14 (periodic forward
+    differences, the one that normalises mu and vH), which is
+    :func:`~pyfric.surface.rms_slope_exact` for a pure power law.  With
+    ``rms_height`` the profiles are rescaled: h is that value and gradz
+    scales with it.
+
+    Parameters
+    ----------
+    spectrum : callable or (q, C1D)
+        As for :func:`~pyfric.surface.from_spectrum` (m^3, q in 1/m).
+    n : int
+        Sites N (>= 4).
+    length : float
+        Profile length L in m (> 0).
+    rms_height : float, optional
+        The RMS height h (>= 0, m) the profiles are rescaled to; None
+        (default): physical amplitudes.
+
+    Returns
+    -------
+    (float, float)
+        h in m and the dimensionless eq 14 slope gradz.
+
+    Raises
+    ------
+    ValueError
+        Bad arguments (as :func:`~pyfric.surface.from_spectrum`), or
+        ``rms_height > 0`` for a spectrum that is 0 at every q_k.
+    """
+    n = _v.integer("n", n, minimum=4)
+    length = _v.real("length", length, low=0.0, low_open=True)
+    if rms_height is not None:
+        rms_height = _v.real("rms_height", rms_height, low=0.0)
+    q = grid_wave_numbers(n, length)
+    power = _two_sided_weights(n) * _spectrum_values(spectrum, q) * (2.0 * np.pi / length)
+    h2 = float(np.sum(power))
+    if rms_height is not None and rms_height > 0 and not h2 > 0:
+        raise ValueError(
+            f"spectrum is 0 at every q_k in [{q[0]:g}, {q[-1]:g}] 1/m (n = {n}, "
+            f"length = {length:g} m): there is nothing to rescale to rms_height"
+        )
+    dx = length / n
+    k = np.arange(1, n // 2 + 1)
+    g2 = float(np.sum(power * 4.0 * np.sin(np.pi * k / n) ** 2)) / dx**2
+    if rms_height is None:
+        return float(np.sqrt(h2)), float(np.sqrt(g2))
+    if rms_height == 0.0:
+        return 0.0, 0.0
+    return rms_height, float(rms_height * np.sqrt(g2 / h2))
 
 
 # --------------------------------------------------------------------------

@@ -30,8 +30,9 @@ Also available from here (defined in :mod:`pyfric.spectra` and
 :mod:`pyfric.measured`): spectra of measured profiles
 (:func:`power_spectrum`), the MDR rule (:func:`mdr_spectrum`), the
 analytic eq 2 with a roll-off (:func:`self_affine_spectrum`), fits
-(:func:`fit_self_affine`), and the 1-D substitute of a measured topography
-(:func:`substitute`).
+(:func:`fit_self_affine`), the RMS height and eq 14 slope of profiles
+made from a spectrum (:func:`from_spectrum_rms`), and the 1-D substitute
+of a measured topography (:func:`substitute`).
 """
 
 from __future__ import annotations
@@ -42,6 +43,7 @@ from . import _validate as _v
 from .spectra import (
     SelfAffineFit,
     fit_self_affine,
+    from_spectrum_rms,
     line_scan_factor,
     mdr_spectrum,
     power_spectrum,

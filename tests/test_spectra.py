@@ -51,6 +51,47 @@ def test_power_law_is_self_affine(n, hurst):
     np.testing.assert_allclose(z, expected, rtol=0, atol=1e-12 * H_RMS)
 
 
+def test_cutoffs_of_eq8_keep_the_nyquist_mode():
+    # 2 pi (n/2)/L exceeds pi n/L by an ulp for n = 5000, L = 1 cm: the
+    # Nyquist mode is inside the band all the same
+    n, length = 5000, 0.01
+    q_i, q_f = surface.cutoffs(n, length)
+    assert _grid(n, length)[-1] > q_f
+    bound = functools.partial(surface.self_affine_spectrum, hurst=0.7, q_i=q_i, q_f=q_f)
+    expected = surface.self_affine(n, length, H_RMS, 0.7, realizations=2, seed=8)
+    z = surface.from_spectrum(bound, n, length, realizations=2, seed=8, rms_height=H_RMS)
+    np.testing.assert_allclose(z, expected, rtol=0, atol=1e-12 * H_RMS)
+
+
+@pytest.mark.parametrize("n", [64, 65, 4096, 5000, 5001])
+@pytest.mark.parametrize("hurst", [0.0, 0.7, 1.0])
+def test_from_spectrum_rms_of_a_power_law_is_rms_slope_exact(n, hurst):
+    length = 0.01
+    q_i, q_f = surface.cutoffs(n, length)
+    bound = functools.partial(surface.self_affine_spectrum, hurst=hurst, q_i=q_i, q_f=q_f)
+    h, gradz = surface.from_spectrum_rms(bound, n, length, rms_height=H_RMS)
+    assert h == H_RMS
+    assert gradz == pytest.approx(surface.rms_slope_exact(n, length, H_RMS, hurst), rel=1e-12)
+
+
+@pytest.mark.parametrize("n", [1000, 1001])
+@pytest.mark.parametrize("rms_height", [None, 2e-7])
+def test_from_spectrum_rms_is_what_every_realization_has(n, rms_height):
+    # measured on the profiles with numpy: RMS and periodic forward differences
+    length = 1e-3
+    z = surface.from_spectrum((TABLE_Q, TABLE_C), n, length, realizations=4, seed=6,
+                              rms_height=rms_height)
+    h, gradz = surface.from_spectrum_rms((TABLE_Q, TABLE_C), n, length, rms_height=rms_height)
+    np.testing.assert_allclose(np.sqrt(np.mean(z**2, axis=1)), h, rtol=1e-12)
+    steps = (np.roll(z, -1, axis=1) - z) / (length / n)
+    np.testing.assert_allclose(np.sqrt(np.mean(steps**2, axis=1)), gradz, rtol=1e-12)
+    assert surface.from_spectrum_rms(lambda q: 0 * q, n, length) == (0.0, 0.0)
+    with pytest.raises(ValueError, match="nothing to rescale"):
+        surface.from_spectrum_rms(lambda q: 0 * q, n, length, rms_height=1e-6)
+    with pytest.raises(ValueError, match="rms_height"):
+        surface.from_spectrum_rms((TABLE_Q, TABLE_C), n, length, rms_height=-1.0)
+
+
 @pytest.mark.parametrize("n", [4096, 3001])
 def test_periodogram_follows_table_exactly(n):
     length = 1e-3

@@ -1,9 +1,11 @@
 """Parameter sweeps at scale: labelled, resumable, parallel (issue 5).
 
 :func:`sweep` runs the steady state of the Kelvin chain (docs/model.md section 3)
-over a grid Hurst exponent x indentation x velocity x realization and
-returns an :class:`xarray.Dataset` with every per-realization result and the
-ensemble mean and standard error over realizations.
+over a grid Hurst exponent x indentation x velocity x realization (or, with
+``surface=``, one measured or prescribed surface instead of the Hurst
+exponents: docs/model.md section 7) and returns an :class:`xarray.Dataset`
+with every per-realization result and the ensemble mean and standard error
+over realizations.
 
 * Axes are either SI (``indentation`` d in m, ``velocity`` v0 in m/s) or
   dimensionless (``dbar = d/h``, ``v_h = eta0 v0 gradz / (G h)``).
@@ -29,7 +31,8 @@ ensemble mean and standard error over realizations.
 the chunks on a Dask cluster).
 
 Layout, one concern per module: ``_spec`` (what determines the result, its
-hash), ``_surfaces`` (where profiles come from), ``_axes`` (the load and
+hash), ``_surfaces`` (where profiles come from), ``_surface_args`` (a
+source from what the user has: a file, a substitute, a spectrum), ``_axes`` (the load and
 velocity axis kinds), ``_chunk`` (one chunk on a worker), ``_executors``
 (where chunks run), ``_checkpoint``, ``_dataset`` (labelled results,
 netCDF), ``_sweep`` (the driver), ``config`` (the TOML schema), ``_cli``.

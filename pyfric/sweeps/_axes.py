@@ -74,7 +74,8 @@ class AxisKind:
 class LoadAxis(AxisKind):
     """A load axis: also how to solve for one profile, and what else it reports."""
 
-    #: (profile, dx, load_si, velocity_si, material, heating) -> SteadyState.
+    #: (profile, dx, load_si, velocity_si, material, heating, periodic=True) ->
+    #: SteadyState; periodic is the surface source's (False for measured traces).
     solve: Callable
     #: Extra per-realization outputs: name -> (SteadyState attribute, units, long name).
     outputs: dict = field(default_factory=dict)
@@ -84,10 +85,12 @@ class LoadAxis(AxisKind):
 # Load axes (displacement control)
 # --------------------------------------------------------------------------
 
-def _solve_at_indentation(profile, dx, indentation, velocity, material, heating):
+def _solve_at_indentation(profile, dx, indentation, velocity, material, heating,
+                          periodic=True):
     from ..contact import steady_state
 
-    return steady_state(profile, dx, indentation, velocity, material, heating=heating)
+    return steady_state(profile, dx, indentation, velocity, material, heating=heating,
+                        periodic=periodic)
 
 
 D_ATTRS = {"units": "m", "long_name": "indentation d"}

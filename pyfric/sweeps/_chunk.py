@@ -28,7 +28,8 @@ def run_chunk(spec, ih: int, r0: int, r1: int) -> dict:
     outputs = spec.outputs
     out = {name: np.empty((r1 - r0, load.size, velocity.size)) for name in outputs}
     for j in range(r1 - r0):
-        res = solve(profiles[j], dx, load, velocity, spec.material, heating)
+        res = solve(profiles[j], dx, load, velocity, spec.material, heating,
+                    periodic=spec.surface.periodic)
         for name, (attr, _, _) in outputs.items():
             out[name][j] = getattr(res, attr)
     return out

@@ -49,7 +49,10 @@ def register(sub) -> None:
             "Steady-state friction over Hurst exponent x indentation x velocity x "
             "realization, as configured in CONFIG.toml (keys: hurst, dbar or "
             "indentation, v_h or velocity, n, length, rms_height, realizations, "
-            "seed, heating, chunk_size, workers, [material]). Writes an "
+            "seed, heating, chunk_size, workers, [material]; or, instead of hurst, "
+            "a [surface] table: file = a measured topography, relative to the TOML "
+            "file, with kind = 'mdr' or 'profile', n, length; or hurst, rms_height, "
+            "q_i, q_f, q_r of a self-affine spectrum). Writes an "
             "xarray/netCDF (h5netcdf) file with per-realization results, the "
             "ensemble mean and standard error."
         ),

@@ -1,6 +1,6 @@
 """Labelled results: the sweep's :class:`xarray.Dataset`, one steady state's, netCDF.
 
-The sweep's Dataset has the dimensions surface (``hurst``) x
+The sweep's Dataset has the dimensions surface (``hurst`` or ``surface``) x
 ``realization`` x load x velocity; :func:`steady_state_dataset` labels a
 single :class:`pyfric.contact.SteadyState` with the same variable and
 coordinate names (without the surface and realization dimensions), so
@@ -74,7 +74,7 @@ def assemble(spec, full: dict):
                          {"units": "1", "long_name": "realizations in contact"})
 
     attrs = {
-        "title": "pyfric parameter sweep: steady sliding of a Kelvin chain on self-affine profiles",
+        "title": "pyfric parameter sweep: steady sliding of a Kelvin chain on rough profiles",
         "pyfric_version": __version__,
         **surface.attrs(),
         "realizations": spec.realizations,

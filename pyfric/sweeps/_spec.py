@@ -17,7 +17,7 @@ import numpy as np
 
 from .. import _validate as _v
 from ._axes import LOAD_AXES, VELOCITY_AXES, pick_axis
-from ._surfaces import SelfAffineSurface
+from ._surface_args import _self_affine
 
 __all__ = ["Spec", "make_spec", "OUTPUTS", "HEATED_OUTPUTS", "canonical_material"]
 
@@ -69,7 +69,7 @@ def canonical_material(material) -> dict:
 
 @dataclass(frozen=True)
 class Spec:
-    surface: SelfAffineSurface
+    surface: object          # a source of ._surfaces (self-affine, spectrum, traces)
     load_axis: str           # key of LOAD_AXES
     load_values: tuple
     velocity_axis: str       # key of VELOCITY_AXES
@@ -136,16 +136,6 @@ def _seed_value(seed):
     if seed < 0:
         raise ValueError(f"seed must be a non-negative integer, got {seed}")
     return int(seed)
-
-
-def _self_affine(hurst, n, length, rms_height) -> SelfAffineSurface:
-    hurst = np.atleast_1d(np.asarray(hurst, dtype=np.float64))
-    hurst = _v.real_array("hurst", hurst, ndim=1, low=0.0, high=1.0)
-    return SelfAffineSurface(
-        hurst=tuple(hurst.tolist()), n=_v.integer("n", n, minimum=4),
-        length=_v.real("length", length, low=0.0, low_open=True),
-        rms_height=_v.real("rms_height", rms_height, low=0.0, low_open=True),
-    )
 
 
 def make_spec(*, surface, loads: dict, velocities: dict, material, heating,

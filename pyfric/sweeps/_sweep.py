@@ -16,7 +16,8 @@ from ._chunk import chunks as _chunks
 from ._chunk import default_chunk_size, run_chunk
 from ._dataset import assemble
 from ._executors import in_flight, parallelism, resolve_executor
-from ._spec import _self_affine, make_spec
+from ._spec import make_spec
+from ._surface_args import make_surface
 
 __all__ = ["sweep", "SweepStats"]
 
@@ -43,17 +44,18 @@ def _progress_enabled(progress) -> bool:
 
 def sweep(
     *,
-    hurst,
+    hurst=None,
+    surface=None,
     dbar=None,
     v_h=None,
     indentation=None,
     velocity=None,
     material: Material = PAPER_MATERIAL,
     heating=None,
-    n: int = 5000,
-    length: float = 0.01,
-    rms_height: float = 0.5e-6,
-    realizations: int = 200,
+    n: int | None = None,
+    length: float | None = None,
+    rms_height: float | None = None,
+    realizations: int | None = None,
     seed=0,
     executor=None,
     workers: int | None = None,
@@ -62,18 +64,55 @@ def sweep(
     progress=None,
     return_stats: bool = False,
 ):
-    """Steady-state friction over Hurst x indentation x velocity x realization.
+    """Steady-state friction over surface x indentation x velocity x realization.
+
+    The surfaces are self-affine, one per Hurst exponent (``hurst``), or
+    one measured or prescribed surface (``surface``, docs/model.md
+    section 7).
 
     Parameters
     ----------
     hurst : float or array_like
-        Hurst exponents H in [0, 1].
+        Hurst exponents H in [0, 1] of the paper's synthesis (docs/model.md
+        section 2).  Give exactly one of ``hurst`` and ``surface``.
+    surface : path, Substitute, dict or callable
+        One surface, as the user has it:
+
+        * a topography file in any format SurfaceTopography reads (a path),
+          or ``{"file": path, "kind": "mdr" or "profile", "n": ...,
+          "length": ..., "detrend": ..., "label": ...}``: read and
+          transformed once, here, by :func:`pyfric.surface.substitute`.
+          ``kind="mdr"`` (default): random-phase profiles on its MDR
+          spectrum, realization r with child r of ``seed`` (physical
+          amplitudes); ``kind="profile"``: the measured traces as the rigid
+          profiles, realization r = trace r, not periodic (a different
+          model; ``seed`` unused);
+        * a :class:`pyfric.surface.Substitute`: the same from one already
+          made (its spectrum, or its first ``realizations`` traces);
+        * ``{"hurst": H, "rms_height": h, "q_r": ..., "q_i": ..., "q_f":
+          ..., "n": ..., "length": ...}``: the self-affine spectrum of eq 2
+          with a roll-off q_r (flat below) and cut-offs q_i, q_f in 1/m
+          (:func:`pyfric.surface.self_affine_spectrum`; defaults 2 pi/L,
+          pi/dx and no roll-off, which is the paper's surface), rescaled
+          to RMS h;
+        * a spectrum q -> C1D(q) (e.g. a :class:`pyfric.surface.SelfAffineFit`),
+          or ``{"spectrum": f or (q, C1D), "rms_height": h, "n": ...,
+          "length": ...}``: :func:`pyfric.surface.from_spectrum`, physical
+          amplitudes unless ``rms_height`` is given.
+
+        The Dataset's outer dimension is then ``surface`` (length 1, its
+        label), its attrs hold the provenance (``surface_*``: file name and
+        sha256, format, detrending, window, method, measured RMS values;
+        or the spectrum's parameters), and ``gradz`` is the eq 14 slope of
+        every realization (MDR, spectrum) or of all the traces.  The
+        checkpoint hash covers the spectrum or traces and the file's bytes,
+        not its path.
     dbar, indentation : array_like
         Exactly one: dimensionless indentation d/h (>= 0) or d in m (>= 0).
     v_h, velocity : array_like
         Exactly one: vH = eta0 v0 gradz/(G h) (>= 0) or v0 in m/s (>= 0).
-        vH converts to v0 with the ensemble gradz of each H
-        (:func:`pyfric.surface.rms_slope_exact`), so v0 depends on H.
+        vH converts to v0 with the ensemble gradz of each surface (of each
+        H: :func:`pyfric.surface.rms_slope_exact`), so v0 depends on it.
     material : Material
         Default :data:`pyfric.PAPER_MATERIAL` (which heats).  Pass
         ``Material(10e6, 1e4)`` for the isothermal model.
@@ -82,9 +121,15 @@ def sweep(
         without heating.  None means "carried".
     n, length, rms_height : int, float, float
         Surface: N sites (>= 4), L in m (> 0), RMS height h in m (> 0).
-        Paper values 5000, 0.01 m, 0.5 um.
-    realizations : int
-        R realizations per Hurst value (>= 1).
+        Default: the paper's 5000, 0.01 m, 0.5 um for ``hurst`` and a
+        spectrum given by parameters; the measurement's own points and
+        size for a file (which has its own h: rms_height is refused).
+        With ``surface`` they may also be keys of its dict (not both,
+        unless equal).
+    realizations : int, optional
+        R realizations per surface (>= 1).  Default 200; for measured
+        traces, every trace of a Substitute, or up to 200 lines of a file
+        (1 for a line scan).
     seed : int or None
         Root seed (>= 0); realization r comes from its child r.  None draws
         fresh entropy (recorded in the Dataset's attrs).
@@ -112,8 +157,8 @@ def sweep(
     Returns
     -------
     xarray.Dataset (and SweepStats if ``return_stats``)
-        Dimensions ``hurst``, ``dbar`` or ``d``, ``v_h`` or ``v0``,
-        ``realization``.  Per-realization variables mu, F_N, F_x,
+        Dimensions ``hurst`` (or ``surface``), ``dbar`` or ``d``, ``v_h``
+        or ``v0``, ``realization``.  Per-realization variables mu, F_N, F_x,
         contact_fraction, gradz_cont (and mean_dT, max_dT when heated);
         for each, ``<name>_mean`` and ``<name>_sem`` over realizations,
         ignoring NaN (no contact), and ``n_contact``, the number of
@@ -122,8 +167,10 @@ def sweep(
         the pyfric version.
     """
     start = time.perf_counter()
+    source, realizations = make_surface(hurst=hurst, surface=surface, n=n, length=length,
+                                        rms_height=rms_height, realizations=realizations)
     spec = make_spec(
-        surface=_self_affine(hurst, n, length, rms_height),
+        surface=source,
         loads={"dbar": dbar, "indentation": indentation},
         velocities={"v_h": v_h, "velocity": velocity},
         material=material, heating=heating, realizations=realizations, seed=seed,

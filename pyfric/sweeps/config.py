@@ -9,9 +9,10 @@ The schema has three parts, each extended in one place:
   :mod:`pyfric.sweeps._axes` (their bounds are the allowed ranges), of
   which exactly one load and one velocity axis must be given;
 * tables (:data:`TABLES`): ``[material]``, read by
-  :func:`material_from_table`.  A new table (e.g. ``[surface]``) is one
-  more entry: a function ``(table, where) -> (keyword, value)`` of
-  :func:`pyfric.sweep`.
+  :func:`material_from_table`, and ``[surface]`` (a measured topography
+  or a prescribed spectrum instead of ``hurst``), read by
+  :func:`surface_from_table`.  A new table is one more entry: a function
+  ``(table, where) -> (keyword, value)`` of :func:`pyfric.sweep`.
 
 Every error is a ValueError that names the file, the key and the allowed
 range, raised before anything runs or is written.
@@ -26,16 +27,19 @@ from pathlib import Path
 import numpy as np
 
 from ..material import Material
+from ..measured import _DETRENDS as DETRENDS
 from ._axes import LOAD_AXES, VELOCITY_AXES
+from ._surface_args import FILE_KEYS, KINDS, PARAMETER_KEYS
 
-__all__ = ["load_config", "sweep_from_config", "material_from_table", "KEYS", "TABLES"]
+__all__ = ["load_config", "sweep_from_config", "material_from_table", "surface_from_table",
+           "KEYS", "TABLES"]
 
 
 @dataclass(frozen=True)
 class Field:
     """One key of the schema: its kind and allowed range."""
 
-    kind: str                  # "reals" (a grid), "int", "real" or "choice"
+    kind: str                  # "reals" (a grid), "int", "real", "choice", "path", "text"
     allowed: str               # shown in the error message
     low: float | None = None
     high: float | None = None
@@ -107,6 +111,10 @@ def check_value(where, key, value, spec: Field):
         if value not in spec.choices:
             raise bad(f"got {value!r}")
         return value
+    if spec.kind in ("path", "text"):
+        if not isinstance(value, str) or not value:
+            raise bad(f"expected a non-empty string, got {value!r}")
+        return value
     if spec.kind == "reals":
         values = [float(x) for x in _grid(value, bad)]
     elif spec.kind == "int":
@@ -151,14 +159,75 @@ def material_from_table(table, where) -> tuple:
     return "material", Material(**values)
 
 
+#: Keys of ``[surface]``: a measured topography (``file``) or the spectrum
+#: parameters (``hurst``), see :func:`pyfric.sweep`'s ``surface``.
+SURFACE_KEYS = {
+    "file": Field("path", "a path to a topography file, relative to the TOML file's folder"),
+    "kind": Field("choice", "one of 'mdr', 'profile'", choices=KINDS),
+    "detrend": Field("choice", "one of " + ", ".join(map(repr, DETRENDS)), choices=DETRENDS),
+    "label": Field("text", "a non-empty string"),
+    "n": Field("int", ">= 4", 4),
+    "length": Field("real", "> 0 (m)", 0.0, low_open=True),
+    "hurst": Field("real", "in [0, 1]", 0.0, 1.0),
+    "rms_height": Field("real", "> 0 (m)", 0.0, low_open=True),
+    "q_i": Field("real", "> 0 (1/m)", 0.0, low_open=True),
+    "q_f": Field("real", "> q_i (1/m)", 0.0, low_open=True),
+    "q_r": Field("real", "in [q_i, q_f] (1/m)", 0.0, low_open=True),
+}
+#: Top-level keys that belong in ``[surface]`` when there is one.
+_SURFACE_GRID_KEYS = ("n", "length", "rms_height")
+
+
+def surface_from_table(table, where) -> tuple:
+    """``[surface]``: the keyword ``surface`` of :func:`pyfric.sweep` (a dict).
+
+    Either a measured topography, ``file`` (relative paths are resolved
+    against the folder of the TOML file by :func:`load_config`) with
+    ``kind`` ("mdr", default, or "profile"), ``n``, ``length`` (m),
+    ``detrend``, ``label``; or the
+    self-affine spectrum, ``hurst`` with ``rms_height`` (m), the cut-offs
+    ``q_i``, ``q_f`` and the roll-off ``q_r`` (1/m), ``n``, ``length``,
+    ``label``.  The file is read by the sweep.
+    """
+    if not isinstance(table, dict):
+        raise ValueError(f"{where}surface: expected a table [surface]")
+    values = {}
+    for key, value in table.items():
+        if key not in SURFACE_KEYS:
+            raise ValueError(f"{where}unknown key 'surface.{key}'; allowed keys: "
+                             + ", ".join(f"surface.{k}" for k in sorted(SURFACE_KEYS)))
+        values[key] = check_value(f"{where}surface.", key, value, SURFACE_KEYS[key])
+    if ("file" in values) == ("hurst" in values):
+        raise ValueError(f"{where}surface: give exactly one of surface.file (a measured "
+                         "topography) and surface.hurst (a self-affine spectrum)")
+    group = FILE_KEYS if "file" in values else PARAMETER_KEYS
+    what = "with surface.file" if "file" in values else "with surface.hurst"
+    for key in values:
+        if key not in group:
+            raise ValueError(f"{where}surface.{key} does not go {what}; allowed: "
+                             + ", ".join(f"surface.{k}" for k in group))
+    return "surface", values
+
+
+def _resolve_surface_file(table, folder, where):
+    """``surface.file`` relative to the TOML file's folder; it must exist."""
+    path = Path(table["file"]).expanduser()
+    if not path.is_absolute():
+        path = folder / path
+    if not path.is_file():
+        raise ValueError(f"{where}surface.file: no such file {path}")
+    table["file"] = str(path)
+
+
 #: Tables of the file: name -> function (table, where) -> (sweep keyword, value).
-TABLES = {"material": material_from_table}
+TABLES = {"material": material_from_table, "surface": surface_from_table}
 
 
 def load_config(path) -> dict:
     """Read and validate a sweep configuration (TOML); keyword arguments for :func:`pyfric.sweep`.
 
-    Top-level keys: ``hurst``, exactly one of ``dbar`` / ``indentation``,
+    Top-level keys: ``hurst`` (or a ``[surface]`` table, see
+    :func:`surface_from_table`), exactly one of ``dbar`` / ``indentation``,
     exactly one of ``v_h`` / ``velocity`` (each a number, a list, or a
     table ``{linspace = [a, b, count]}`` / ``{logspace = [a, b, count]}``
     with exponents of ten), ``n``, ``length``, ``rms_height``,
@@ -189,8 +258,17 @@ def load_config(path) -> dict:
         else:
             raise ValueError(f"{where}unknown key {key!r}; allowed keys: "
                              + ", ".join(sorted([*fields, *TABLES])))
-    if "hurst" not in out:
-        raise ValueError(f"{where}missing key 'hurst' (values in [0, 1])")
+    if "surface" in out:
+        if "file" in out["surface"]:
+            _resolve_surface_file(out["surface"], path.resolve().parent, where)
+        if "hurst" in out:
+            raise ValueError(f"{where}give the key 'hurst' or a [surface] table, not both")
+        for key in _SURFACE_GRID_KEYS:
+            if key in out:
+                raise ValueError(f"{where}with a [surface] table, {key!r} goes in it "
+                                 f"(surface.{key})")
+    elif "hurst" not in out:
+        raise ValueError(f"{where}missing key 'hurst' (values in [0, 1]) or a [surface] table")
     for group in AXIS_GROUPS:
         if sum(key in out for key in group) != 1:
             raise ValueError(f"{where}give exactly one of the keys "
