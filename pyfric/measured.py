@@ -47,6 +47,7 @@ _KINDS = ("mdr", "profile")
 # (center: the mean; height: a tilted plane or line; curvature: a
 # quadratic form).
 _DETRENDS = ("center", "height", "curvature")
+_WINDOWS = (None, "hann", "none")
 
 
 def _surface_topography():
@@ -84,8 +85,9 @@ class SurfaceSource:
     detrend : str
         SurfaceTopography's detrend mode ("center", "height", "curvature").
     window : str
-        Window of the spectrum ("hann" for a non-periodic measurement,
-        "none" for a periodic one, as SurfaceTopography does by default).
+        Window of the spectrum: "hann" (by default for a non-periodic
+        measurement, as SurfaceTopography does) or "none" (by default for
+        a periodic one).
     kind : str
         "mdr" or "profile".
     method : str
@@ -144,7 +146,7 @@ class Substitute:
         (``from_spectrum(spectrum, N, length, seed=seed)`` gives the same
         profiles); for "profile" the mean spectrum of the traces
         (:func:`pyfric.surface.power_spectrum`, Hann window unless
-        periodic).
+        periodic or ``window="none"``).
     rms_height : float
         RMS height of the profiles in m.  For "mdr" the value every
         realization has (random phases only): sqrt of the sum of
@@ -414,6 +416,7 @@ def substitute(
     seed=None,
     kind="mdr",
     detrend=None,
+    window=None,
 ) -> Substitute:
     """1-D rigid profiles standing for a measured surface (docs/model.md section 7).
 
@@ -422,7 +425,7 @@ def substitute(
     Then, for ``kind="mdr"``:
 
     * a 2-D map: its 2-D PSD (SurfaceTopography; Hann window unless the
-      map is periodic), radially averaged on shells of width
+      map is periodic or ``window="none"``), radially averaged on shells of width
       ``dq = 2 pi / L_x`` centred on ``q_k = k dq`` (shell power over shell
       area, so the power of the modes within ``|q| < pi/dx`` is kept
       exactly), then the MDR rule ``C1D = pi q C2D``
@@ -466,6 +469,14 @@ def substitute(
         scan), the mean only, or a quadratic form.  Default None:
         "center" for a periodic topography (a plane would break its
         periodicity), "height" otherwise.
+    window : {None, "hann", "none"}
+        Window of the spectrum.  Default None: SurfaceTopography's choice,
+        "hann" for a non-periodic measurement (for a map, a radial Hann
+        window that vanishes outside the disc inscribed in the map: the
+        corners do not count), "none" for a periodic one.  "none" on a
+        non-periodic measurement keeps its <h^2> exactly (Parseval) but
+        leaks the jump between opposite edges into every wave number
+        (about q**-2 along the axes of a map).
 
     Returns
     -------
@@ -487,6 +498,8 @@ def substitute(
         raise ValueError(
             f"detrend must be None or one of {', '.join(_DETRENDS)}, got {detrend!r}"
         )
+    if window not in _WINDOWS:
+        raise ValueError(f"window must be None, 'hann' or 'none', got {window!r}")
     if n is not None:
         n = _v.integer("n", n, minimum=4)
     if length is not None:
@@ -499,10 +512,11 @@ def substitute(
 
     topo, path, fmt = _read(topography)
     return _substitute_of(topo, path, fmt, n=n, length=length, realizations=realizations,
-                          seed=seed, kind=kind, detrend=detrend)
+                          seed=seed, kind=kind, detrend=detrend, window=window)
 
 
-def _substitute_of(topo, path, fmt, *, n, length, realizations, seed, kind, detrend):
+def _substitute_of(topo, path, fmt, *, n, length, realizations, seed, kind, detrend,
+                   window=None):
     """:func:`substitute` of a topography already read (arguments validated)."""
     label = f"topography file {path}" if path is not None else "the topography"
     topo, undefined, detrend = _prepare(topo, label, detrend)
@@ -513,7 +527,10 @@ def _substitute_of(topo, path, fmt, *, n, length, realizations, seed, kind, detr
         n = nx if length is None else max(4, int(round(length / (sx / nx))))
     if length is None:
         length = sx
-    window = "None" if topo.is_periodic else "hann"
+    chosen = window
+    if window is None:
+        window = "none" if topo.is_periodic else "hann"
+    window = "None" if window == "none" else window  # SurfaceTopography's spelling
 
     if kind == "mdr":
         profiles, q, c1d, fit, method = _mdr(topo, window, n, length, realizations, seed, label)
@@ -528,7 +545,9 @@ def _substitute_of(topo, path, fmt, *, n, length, realizations, seed, kind, detr
             )
         profiles = _trace_profiles(topo, n, length, realizations, label)
         periodic = bool(topo.is_periodic) and n == nx and length == sx
-        q, c1d = power_spectrum(profiles, length / n, window=None if periodic else "hann")
+        # by default a window unless the traces are periodic as they are
+        plain = periodic if chosen is None else window == "None"
+        q, c1d = power_spectrum(profiles, length / n, window=None if plain else "hann")
         c1d = c1d.mean(axis=0)
         fit = None
         method = "the measured trace(s) along x as the rigid profile (not the MDR substitute)"

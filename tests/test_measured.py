@@ -217,6 +217,34 @@ def test_sur_file_provenance():
         [s * 1e-3 for s in raw.physical_sizes], rel=1e-12)  # mm in the file
 
 
+def test_no_window_keeps_the_maps_height_exactly():
+    # window="none" on the (non-periodic) real map: the substitute carries
+    # the power of every mode within |q| < pi/dx of the detrended map, by
+    # Parseval against numpy's FFT of the same heights; the default Hann
+    # window keeps less (its radial window ignores the corners)
+    t = st.open_topography(SUR).topography().to_unit("m").interpolate_undefined_data()
+    h = np.asarray(t.detrend("height").heights())
+    (nx, ny), (sx, sy) = h.shape, t.physical_sizes
+    f = np.fft.fft2(h - h.mean()) / h.size
+    kx = np.fft.fftfreq(nx, 1.0 / nx) * 2 * np.pi / sx
+    ky = np.fft.fftfreq(ny, 1.0 / ny) * 2 * np.pi / sy
+    qq = np.hypot(kx[:, None], ky[None, :])
+    dq = 2 * np.pi / sx
+    shells = int(np.floor(np.pi * min(nx / sx, ny / sy) / dq - 0.5))
+    inside = (qq > 0) & (np.rint(qq / dq) <= shells)
+    plain = surface.substitute(SUR, seed=1, window="none")
+    assert plain.source.window == "none"
+    assert plain.rms_height**2 == pytest.approx(np.sum(np.abs(f[inside]) ** 2), rel=1e-10)
+    assert plain.rms_height == pytest.approx(h.std(), rel=0.01)
+    hann = surface.substitute(SUR, seed=1)
+    assert hann.source.window == "hann" and hann.rms_height < 0.6 * plain.rms_height
+    traces = surface.substitute(SUR, kind="profile", window="none")
+    q, c = surface.power_spectrum(traces.profiles, traces.dx)
+    np.testing.assert_array_equal(traces.spectrum[1], c.mean(axis=0))
+    with pytest.raises(ValueError, match="window"):
+        surface.substitute(SUR, window="kaiser")
+
+
 def test_profile_kind_is_the_detrended_trace():
     res = surface.substitute(OPDX, kind="profile")
     t = st.open_topography(OPDX).topography().to_unit("m").detrend("height")

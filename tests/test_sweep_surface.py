@@ -178,6 +178,14 @@ def test_provenance_in_the_attrs(references):
                    for v in ds.attrs.values())
 
 
+def test_window_and_detrend_reach_the_substitute():
+    ds = sweeps.sweep(surface={"file": SUR, "n": N, "window": "none", "detrend": "curvature"},
+                      realizations=2, seed=1, workers=1, **GRID)
+    sub = surface.substitute(SUR, n=N, window="none", detrend="curvature", seed=1)
+    assert (ds.attrs["surface_window"], ds.attrs["surface_detrend"]) == ("none", "curvature")
+    assert ds.attrs["rms_height"] == sub.rms_height and float(ds.gradz[0]) == sub.rms_slope
+
+
 def test_netcdf_round_trip(references, tmp_path):
     for name, ds in references.items():
         path = tmp_path / f"{name}.nc"
@@ -455,6 +463,7 @@ def test_cli_scheduler_with_a_file_and_a_spectrum_surface(references, tmp_path, 
     (dict(surface={"file": SUR, "q_r": 1e3}), "q_r"),
     (dict(surface={"file": SUR, "kind": "raw"}), "surface.kind"),
     (dict(surface={"file": SUR, "detrend": "plane"}), "surface.detrend"),
+    (dict(surface={"file": SUR, "window": "kaiser"}), "surface.window"),
     (dict(surface={"file": SUR, "n": 3}), "surface.n"),
     (dict(surface=SUR, rms_height=1e-8), "rms_height"),
     (dict(surface={"file": SUR, "n": 64}, n=65), "surface.n"),
@@ -496,6 +505,7 @@ def test_substitute_with_other_grid_is_refused():
     (('file = "scan.sur"', "file = 3"), "surface.file", "path"),
     (("n = 128", 'n = 128\nkind = "raw"'), "surface.kind", "'mdr', 'profile'"),
     (("n = 128", "n = 128\nspeed = 1"), "surface.speed", "allowed keys"),
+    (("n = 128", 'n = 128\nwindow = "kaiser"'), "surface.window", "'hann', 'none'"),
     (("n = 128", "n = 128\nq_r = 1e3"), "surface.q_r", "with surface.file"),
     (("n = 128", "n = 128\nhurst = 0.5"), "surface", "exactly one"),
     (("dbar =", "hurst = 0.5\ndbar ="), "hurst", "not both"),

@@ -32,7 +32,7 @@ KINDS = ("mdr", "profile")
 
 #: Keys of a surface description (the TOML ``[surface]`` table, or the dict
 #: of ``sweep(surface=...)``), by what it describes.
-FILE_KEYS = ("file", "kind", "n", "length", "detrend", "label")
+FILE_KEYS = ("file", "kind", "n", "length", "detrend", "window", "label")
 PARAMETER_KEYS = ("hurst", "rms_height", "q_i", "q_f", "q_r", "n", "length", "label")
 SPECTRUM_KEYS = ("spectrum", "rms_height", "n", "length", "label")
 
@@ -125,6 +125,9 @@ def _from_file(table, realizations):
     if detrend is not None and detrend not in measured._DETRENDS:
         raise ValueError(f"surface.detrend must be one of {', '.join(measured._DETRENDS)}, "
                          f"got {detrend!r}")
+    window = table.get("window")
+    if window not in measured._WINDOWS:
+        raise ValueError(f"surface.window must be 'hann' or 'none', got {window!r}")
     n = None if table.get("n") is None else _v.integer("surface.n", table["n"], minimum=4)
     length = None if table.get("length") is None else _v.real(
         "surface.length", table["length"], low=0.0, low_open=True)
@@ -142,7 +145,7 @@ def _from_file(table, realizations):
             realizations, lines, f"the lines of topography file {path}, kind='profile'")
         seed = None
     sub = measured._substitute_of(topo, path, fmt, n=n, length=length, realizations=count,
-                                  seed=seed, kind=kind, detrend=detrend)
+                                  seed=seed, kind=kind, detrend=detrend, window=window)
     return _from_substitute(sub, realizations, label=label, name=os.path.basename(path),
                             identity=(("file_sha256", file_digest(path)),))
 

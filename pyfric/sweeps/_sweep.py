@@ -80,7 +80,7 @@ def sweep(
 
         * a topography file in any format SurfaceTopography reads (a path),
           or ``{"file": path, "kind": "mdr" or "profile", "n": ...,
-          "length": ..., "detrend": ..., "label": ...}``: read and
+          "length": ..., "detrend": ..., "window": ..., "label": ...}``: read and
           transformed once, here, by :func:`pyfric.surface.substitute`.
           ``kind="mdr"`` (default): random-phase profiles on its MDR
           spectrum, realization r with child r of ``seed`` (physical

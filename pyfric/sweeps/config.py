@@ -165,6 +165,7 @@ SURFACE_KEYS = {
     "file": Field("path", "a path to a topography file, relative to the TOML file's folder"),
     "kind": Field("choice", "one of 'mdr', 'profile'", choices=KINDS),
     "detrend": Field("choice", "one of " + ", ".join(map(repr, DETRENDS)), choices=DETRENDS),
+    "window": Field("choice", "one of 'hann', 'none'", choices=("hann", "none")),
     "label": Field("text", "a non-empty string"),
     "n": Field("int", ">= 4", 4),
     "length": Field("real", "> 0 (m)", 0.0, low_open=True),
@@ -184,7 +185,7 @@ def surface_from_table(table, where) -> tuple:
     Either a measured topography, ``file`` (relative paths are resolved
     against the folder of the TOML file by :func:`load_config`) with
     ``kind`` ("mdr", default, or "profile"), ``n``, ``length`` (m),
-    ``detrend``, ``label``; or the
+    ``detrend``, ``window``, ``label``; or the
     self-affine spectrum, ``hurst`` with ``rms_height`` (m), the cut-offs
     ``q_i``, ``q_f`` and the roll-off ``q_r`` (1/m), ``n``, ``length``,
     ``label``.  The file is read by the sweep.
