@@ -6,7 +6,8 @@ kernel_sources = files(
   'pyfric_surface.f90',
   'pyfric_chain.f90',
   'pyfric_thermal.f90',
-  'pyfric_prony_lanes.f90',
+  'pyfric_prony_free.f90',
+  'pyfric_prony_runs.f90',
   'pyfric_prony.f90',
 )
 

@@ -9,7 +9,7 @@
 !>   force      f = G_inf w + sum_k G_k (w - u_k) + eta_p dw/dt
 !>   free step  f = 0 over dt, solved exactly: x = (w, u) -> E x with
 !>              E = exp(B dt) (with eta_p = 0, w = sum G_k u_k / G_tot is
-!>              algebraic and E acts on u alone)
+!>              algebraic and E acts on u alone); pyfric_prony_free.f90
 !>   contact    when g > w_free: w = g, each arm integrated exactly with w
 !>              linear from w_old to g,
 !>                u_k <- e_k u_k + a_k w_old + q_k g,
@@ -17,16 +17,32 @@
 !>                a_k = 1 - e_k - q_k,
 !>              and f = G_inf g + sum G_k (g - u_k) + eta_p (g - w_old)/dt,
 !>              clipped at 0.  With no arm this is docs/model.md section 3.
+!> One pass over the profile, for one case (d, v), is pyfric_prony_runs.f90:
+!> contact runs and free runs scanned in chunks of sites, on tables of the
+!> speed (among them the arms' response to the profile inside contact,
+!> which does not depend on d) shared by every indentation.
 !>
 !> The periodic steady state is the fixed point of one pass.  For a fixed
 !> set of contact sites a pass is an affine map x_N = P x_0 + c of the
 !> state x_0 with which it starts, so the fixed point solves
-!> (P - I) x_0 = -(x_N - x_0).  Each lane: a pass from a guess (recording
-!> the runs of contact and free sites), P - I from those runs, a Newton
-!> step, another pass; repeated until the correction is below rounding
-!> (STEADY_TOL).  When the contact set of the new pass equals that of the
-!> one P was built from, the map is the same affine map and the step is
-!> exact, so two passes suffice; otherwise P is rebuilt for the new set.
+!> (P - I) x_0 = -(x_N - x_0).  Each lane (case): a pass from a guess
+!> (recording the runs of contact and free sites), P - I from those runs,
+!> a Newton step, another pass; repeated until the correction is below
+!> rounding (STEADY_TOL).  When the contact set of the new pass equals
+!> that of the one P was built from, the map is the same affine map and
+!> the step is exact, so two passes suffice; otherwise P is rebuilt.
+!>
+!> Only the columns of P - I that matter are built.  The pass starts after
+!> the deepest site; when it also ends in contact there (always, see
+!> below), x_N's w is g_max whatever x_0, so w_0 = g_max exactly and the w
+!> column is not needed.  An arm k whose factor e_k**L1 over the first
+!> contact run (L1 sites) is below 2**-64 has forgotten its start value:
+!> its column of P is below rounding, its column of P - I is -e_k, and its
+!> component of the fixed point follows from the others (x_k = r_k + the
+!> live columns' row k).  So the Newton system spans the slow arms only
+!> (those still remembering x_0 after the first run), and the columns of
+!> P - I are propagated run by run for those arms only: O(m) per contact
+!> run, O(m**2) per binary piece of a free run, per live column.
 !>
 !> Where the pass starts: after the deepest site i0 (largest g), as in the
 !> Kelvin chain.  For G_inf > 0 that site is always in contact in the
@@ -36,9 +52,9 @@
 !> free compression arriving at i0 is then at most rho g_max with rho < 1
 !> (rho = G_sum/G_tot without a dashpot, the w row sum of E with one), so
 !> g_max exceeds it.  Hence the pass ends with w = g_max and the w row of
-!> P vanishes.  The solver does not rely on this: its unknown is the full
-!> state (w, u), and a pass whose last site rounds to free (a dashpot so
-!> stiff that G_inf dt/eta_p is below rounding) is still solved.  A liquid
+!> P vanishes.  The solver does not rely on this: a pass whose last site
+!> rounds to free (a dashpot so stiff that G_inf dt/eta_p is below
+!> rounding) is solved with every column, w's included.  A liquid
 !> (G_inf = 0) has no unique periodic state (the slowest combination of
 !> its arms never relaxes) and is refused in Python for periodic profiles.
 !>
@@ -50,30 +66,14 @@
 !> its own rate (free_increment: the exact exponential as a sum over the
 !> system's modes, not scaling and squaring, whose error grows with the
 !> 20-30 decades of rates of a fitted master curve); the pass accumulates
-!> the residual x_N - x_0 from the per-step increments; P - I is
-!> propagated as such.  The Newton system is equilibrated by rows.
+!> the residual x_N - x_0 from increments (per contact run in closed form,
+!> pyfric_prony_runs.f90); P - I is propagated as such.  The Newton system
+!> is equilibrated by rows.
 !>
-!> Cost and layout.  Lanes are the (d, v) cases.  Every table depends on
-!> the speed only: built once per velocity and shared by its indentations.
-!>   - Free runs are never stepped site by site.  Entering a free run at
-!>     state x_e, the free compression after j steps is the w row of E^j
-!>     applied to x_e: a table wt(j, :) per speed (j <= NTAB), so the
-!>     search for the next contact is a short matrix-vector product
-!>     vectorised over sites; the state is then materialised once, with
-!>     the binary powers E^(2^i) - I.
-!>   - A contact step costs O(M) but its arithmetic is a dependency chain
-!>     through the arm state (about 14 cycles per site for one lane), so
-!>     LANES lanes are stepped side by side in vector registers, as in the
-!>     Kelvin kernel.  Their contact patterns differ, so the lanes are
-!>     asynchronous: each slot of a block is at its own site; one vector
-!>     step makes a contact step in every slot, a slot whose site is free
-!>     having first run its free search alone up to its next contact site.
-!>     A slot whose lane has converged takes the next lane of the speed.
-!>   - P - I costs O(M^2) per contact run and O((M+1)^3) per binary piece
-!>     of a free run.
-!> A lane's arithmetic does not depend on its slot or on any other lane
-!> (the vector step does the same operations in every slot), so the same
-!> case gives the same bits alone or in any grid.
+!> Lanes are independent: each runs its own passes with the same
+!> operations whatever the other lanes, and every sum over sites is taken
+!> in a fixed order, so the same case gives the same bits alone or in any
+!> grid.  The tables depend on the speed (and material, profile) only.
 !>
 !> Subnormal numbers: as in the Kelvin chain, the drivers run with
 !> underflow flushed to zero where supported (the caller's mode returns
@@ -83,560 +83,179 @@
 !> state did not converge in MAX_PASSES passes (its passes entry is
 !> negative; the other lanes are valid).
 module pyfric_prony
-    use, intrinsic :: iso_c_binding, only: c_double
     use, intrinsic :: ieee_arithmetic, only: ieee_support_underflow_control, &
                                              ieee_set_underflow_mode
     use pyfric_kinds, only: dp
-    use pyfric_prony_lanes, only: LANES, MAX_ARMS, block_contact_step
+    use pyfric_prony_free, only: free_increment
+    use pyfric_prony_runs, only: NTAB, CHUNK, MAX_ARMS, MAX_CLIP, MAX_CRIT, CRIT_TEST, &
+                                 NEGLIGIBLE, speed_tables, build_tables, lane_pass, epow_n, &
+                                 em1pow_n, arm_sum, free_advance
     implicit none
     private
 
     public :: prony_steady_grid, prony_steady_profile, prony_free_step, prony_pass
 
-    ! Free steps covered by one search table (a free run longer than this
-    ! is materialised every NTAB sites and searched on).
-    integer, parameter :: NTAB = 256
-    ! Sites per chunk of the free-run search (four AVX-512 registers).
-    integer, parameter :: CHUNK = 32
     ! Passes per lane before giving up (status 3); Newton needs 2-6.
     integer, parameter :: MAX_PASSES = 60
     ! Converged when the Newton correction is below this times g_max.
     real(dp), parameter :: STEADY_TOL = 1.0e-12_dp
-
-    interface
-        !> C99 expm1: Fortran has no intrinsic for exp(x) - 1.
-        pure function c_expm1(x) bind(c, name='expm1') result(y)
-            import :: c_double
-            real(c_double), value, intent(in) :: x
-            real(c_double) :: y
-        end function c_expm1
-    end interface
-
-    !> Everything a pass needs that depends on the material and the speed
-    !> only (docs/model.md section 8: "exact exponential factors").  State
-    !> index 0 is w, 1..m the arms.
-    type :: speed_tables
-        integer :: m = 0                      ! arms
-        integer :: nb = 1                     ! binary powers of E
-        real(dp) :: ginf = 0.0_dp             ! G_inf (Pa)
-        real(dp) :: eta_dt = 0.0_dp           ! eta_p/dt (Pa)
-        real(dp) :: w1w = 0.0_dp              ! w part of the w row of E
-        real(dp) :: c1 = 0.0_dp               ! w1w + sum(w1)
-        real(dp), allocatable :: gk(:)        ! G_k (m)
-        real(dp), allocatable :: rate(:)      ! dt/tau_k (m)
-        real(dp), allocatable :: em1(:), q(:), a(:)   ! contact factors (m)
-        real(dp), allocatable :: w1(:)        ! arms' part of the w row of E (m)
-        real(dp), allocatable :: epow(:, :)   ! e_k**n, (m, 0:NTAB)
-        real(dp), allocatable :: em1pow(:, :) ! e_k**n - 1, (m, 0:NTAB)
-        real(dp), allocatable :: xp(:, :, :)  ! E**(2**i) - I, (0:m, 0:m, 0:nb-1)
-        real(dp), allocatable :: wt(:, :)     ! w row of E**j, (NTAB, 0:m)
-    end type speed_tables
+    ! A pass lists the sites whose margin is below this times g_max, so
+    ! that a Newton step shorter than that can be checked site by site.
+    real(dp), parameter :: CRIT_REL = 1.0e-3_dp
+    ! Margins must exceed SAFETY times their change, plus ROUNDING g_max.
+    real(dp), parameter :: SAFETY = 1.001_dp, ROUNDING = 1.0e-14_dp
 
 contains
-
-    !> exp(x) - 1 without cancellation (C99 expm1, elementwise).
-    elemental real(dp) function expm1(x)
-        real(dp), intent(in) :: x
-        expm1 = c_expm1(x)
-    end function expm1
-
-    ! ------------------------------------------------------------------
-    ! Per-speed tables
-    ! ------------------------------------------------------------------
-
-    !> q(x) = 1 - (1 - exp(-x))/x: the weight of the end value g when a
-    !> Maxwell arm is driven over one step by w linear in time.  Its series
-    !> below x = 0.1 (the closed form would lose digits to cancellation).
-    elemental real(dp) function ramp_weight(x) result(qx)
-        real(dp), intent(in) :: x
-        integer :: k
-        real(dp) :: c
-
-        if (x < 0.1_dp) then
-            ! sum_{k>=1} (-1)**(k+1) x**k/(k+1)!, Horner from k = 14
-            ! (0.1**15/16! < 1e-28).
-            qx = 0.0_dp
-            do k = 14, 1, -1
-                c = 1.0_dp / gamma(real(k + 2, dp))
-                qx = x * (c - qx)
-            end do
-        else
-            qx = 1.0_dp + expm1(-x) / x
-        end if
-    end function ramp_weight
-
-    !> The divided difference (exp(-a) - exp(-b))/(b - a) for a, b >= 0,
-    !> given d = b - a exactly (the integral of exp(-a(1-s) - b s) over
-    !> [0, 1]); evaluated from the smaller exponent, without cancellation.
-    elemental real(dp) function exp_divided(a, b, d) result(phi)
-        real(dp), intent(in) :: a, b, d
-
-        if (.not. abs(d) > 0.0_dp) then
-            phi = exp(-a)
-        else if (d > 0.0_dp) then
-            phi = exp(-a) * (-expm1(-d)) / d
-        else
-            phi = exp(-b) * (-expm1(d)) / (-d)
-        end if
-    end function exp_divided
-
-    !> One root of the secular function of the free step (see
-    !> free_increment) in the interval (left, right) of the sorted rates
-    !> xs, where it changes sign once, from + at left to - at right.  The
-    !> root is returned relative to the nearer end, lambda = xs(kb) + sgn
-    !> delta (kb = 0 means 0), so that its distance to that pole keeps full
-    !> relative accuracy however close it is.  Bisection, geometric while
-    !> the bracket spans more than a factor 4 (so a root 1e-200 from a pole
-    !> costs 10 steps, not 660).
-    pure subroutine secular_root(m, xs, c, g0, dashpot, kl, kr, right, kb, sgn, delta)
-        integer, intent(in) :: m, kl, kr
-        real(dp), intent(in) :: xs(m), c(m), g0, right
-        logical, intent(in) :: dashpot
-        integer, intent(out) :: kb
-        real(dp), intent(out) :: sgn, delta
-        real(dp) :: left, half, lo, hi, mid, f
-        integer :: it
-
-        left = 0.0_dp
-        if (kl > 0) left = xs(kl)
-        half = 0.5_dp * (right - left)
-        kb = kl
-        sgn = 1.0_dp
-        lo = 0.0_dp
-        hi = half
-        if (kl == 0) then
-            ! 0 is not a pole: the function is finite there, and only a
-            ! liquid (G_inf = 0) has its root at 0 itself.
-            if (.not. secular(0, 1.0_dp, 0.0_dp) > 0.0_dp) then
-                delta = 0.0_dp
-                return
-            end if
-        end if
-        f = secular(kl, 1.0_dp, half)
-        if (.not. f < 0.0_dp) then
-            ! The root lies in the right half: measured from the right
-            ! pole, or from the left end when there is none (the root
-            ! above the largest rate, with the dashpot).
-            if (kr > 0) then
-                kb = kr
-                sgn = -1.0_dp
-            else
-                lo = half
-                hi = right - left
-            end if
-        end if
-        do it = 1, 400
-            if (lo > 0.0_dp .and. hi > 4.0_dp * lo) then
-                mid = sqrt(lo) * sqrt(hi)
-            else if (.not. lo > 0.0_dp .and. hi > 1.0e-280_dp) then
-                mid = hi * 1.0e-20_dp
-            else
-                mid = 0.5_dp * (lo + hi)
-            end if
-            if (.not. (mid > lo .and. mid < hi)) exit
-            ! Away from its base the function is + from the left end, -
-            ! from the right pole, until the root.
-            f = sgn * secular(kb, sgn, mid)
-            if (f > 0.0_dp) then
-                lo = mid
-            else
-                hi = mid
-            end if
-        end do
-        delta = 0.5_dp * (lo + hi)
-
-    contains
-
-        !> The secular function at lambda = xs(k0) + s0 d (k0 = 0: lambda = d).
-        pure real(dp) function secular(k0, s0, d) result(val)
-            integer, intent(in) :: k0
-            real(dp), intent(in) :: s0, d
-            real(dp) :: base, lam, dk
-            integer :: k
-
-            base = 0.0_dp
-            if (k0 > 0) base = xs(k0)
-            lam = base + s0 * d
-            if (dashpot) then
-                val = g0 - lam
-            else
-                val = 1.0_dp
-            end if
-            do k = 1, m
-                if (k == k0) then
-                    dk = -s0 * d
-                else
-                    dk = (xs(k) - base) - s0 * d
-                end if
-                val = val - c(k) * xs(k) / dk
-            end do
-        end function secular
-
-    end subroutine secular_root
-
-    !> X = E - I for the free step over dt (docs/model.md section 8, free
-    !> step), exact: E is the exponential of the linear system, written as
-    !> a sum over its modes.  State order (w, u_1..u_m), indices 0..m;
-    !> x_k = dt/tau_k.
-    !>   Without the dashpot, w = b.u (b_k = G_k/G_tot) and u' = x (b.u - u):
-    !>   the modes' rates lambda_l are the roots of the secular equation
-    !>   1 - sum_k b_k x_k/(x_k - lambda) = 0, one between consecutive x_k,
-    !>   and (Laplace transform, residues)
-    !>     E_ij = delta_ij exp(-x_i)
-    !>            + x_i b_j sum_l phi(x_i, lambda_l) / ((x_j - lambda_l) D_l),
-    !>   D_l = sum_k b_k x_k/(x_k - lambda_l)^2, phi the divided difference
-    !>   of exp(-t) (exp_divided).
-    !>   With the dashpot (g0 = G_tot dt/eta_p, beta_k = G_k dt/eta_p) the
-    !>   secular function is g0 - lambda - sum beta_k x_k/(x_k - lambda),
-    !>   m + 1 roots, D_l = 1 + sum beta_k x_k/(x_k - lambda_l)^2, and
-    !>     E_ww = sum_l exp(-lambda_l)/D_l,
-    !>     E_wj = beta_j sum_l exp(-lambda_l)/((x_j - lambda_l) D_l),
-    !>     E_iw = x_i sum_l phi(x_i, lambda_l)/D_l,
-    !>     E_ij = delta_ij exp(-x_i) + x_i beta_j sum_l phi(x_i, lambda_l)
-    !>            / ((x_j - lambda_l) D_l).
-    !> Why modes and not scaling and squaring: the rates of a fitted master
-    !> curve span 20 decades and more, and s squarings of a matrix of norm
-    !> 2**s amplify rounding 2**s times (measured: 2e-9 for ten arms over 9
-    !> decades, errors of order 1 over 26); here every term is computed to
-    !> relative accuracy (the distances x_k - lambda_l from the roots'
-    !> representation, see secular_root) and the result is accurate to a
-    !> few ulps of 1 (checked against 120-digit arithmetic on the bundled
-    !> rubber).  The increments are formed directly, row i carrying its
-    !> factor x_i (or g0), and the residue sums sum_l 1/D_l = 1 and
-    !> sum_l 1/((x_j - lambda_l) D_l) = 0 turn E_ww - 1 and E_wj into
-    !> sums of expm1(-lambda_l): every row is accurate relative to its own
-    !> rate, which the fixed point of slow arms needs.  Arms must have
-    !> distinct rates (pyfric.prony_contact merges equal ones).
-    pure subroutine free_increment(m, ginf, gk, rate, eta_p, dt, x1)
-        integer, intent(in) :: m
-        real(dp), intent(in) :: ginf, gk(m), rate(m), eta_p, dt
-        real(dp), intent(out) :: x1(0:m, 0:m)
-        real(dp) :: xs(m), c(m), g0, hi, sgn(m + 1), delta(m + 1), dlt(m, m + 1)
-        real(dp) :: lam(m + 1), dd(m + 1), base, s
-        integer :: perm(m), kb(m + 1), nr, l, k, i, j, ii, jj
-        logical :: dashpot
-
-        x1 = 0.0_dp
-        lam = 0.0_dp
-        dd = 1.0_dp
-        dlt = 1.0_dp
-        dashpot = eta_p > 0.0_dp
-        if (m == 0) then
-            x1(0, 0) = -1.0_dp
-            if (dashpot) x1(0, 0) = expm1(-ginf * dt / eta_p)
-            return
-        end if
-        ! Arms in increasing rate.
-        perm = [(k, k = 1, m)]
-        do i = 2, m
-            j = i
-            do while (j > 1)
-                if (rate(perm(j - 1)) <= rate(perm(j))) exit
-                k = perm(j)
-                perm(j) = perm(j - 1)
-                perm(j - 1) = k
-                j = j - 1
-            end do
-        end do
-        xs = rate(perm)
-        if (dashpot) then
-            g0 = (ginf + sum(gk)) * dt / eta_p
-            c = gk(perm) * dt / eta_p
-            nr = m + 1
-        else
-            g0 = 0.0_dp
-            c = gk(perm) / (ginf + sum(gk))
-            nr = m
-        end if
-        ! The roots, one per interval (x_{l-1}, x_l), x_0 = 0; with the
-        ! dashpot one more above x_m (below twice the largest row sum).
-        hi = 2.0_dp * max(xs(m), g0 + sum(c)) + 1.0_dp
-        do l = 1, nr
-            if (l <= m) then
-                call secular_root(m, xs, c, g0, dashpot, l - 1, l, xs(l), kb(l), &
-                                  sgn(l), delta(l))
-            else
-                call secular_root(m, xs, c, g0, dashpot, m, 0, hi, kb(l), sgn(l), delta(l))
-            end if
-            base = 0.0_dp
-            if (kb(l) > 0) base = xs(kb(l))
-            lam(l) = base + sgn(l) * delta(l)
-            ! distances x_k - lambda_l from the root's representation
-            do k = 1, m
-                if (k == kb(l)) then
-                    dlt(k, l) = -sgn(l) * delta(l)
-                else
-                    dlt(k, l) = (xs(k) - base) - sgn(l) * delta(l)
-                end if
-            end do
-            dd(l) = sum(c * xs / dlt(:, l)**2)
-            if (dashpot) dd(l) = dd(l) + 1.0_dp
-        end do
-        ! The increments, in sorted order, then put back in the arms' order.
-        do ii = 1, m
-            i = perm(ii)
-            do jj = 1, m
-                j = perm(jj)
-                s = 0.0_dp
-                do l = 1, nr
-                    s = s + exp_divided(min(xs(ii), lam(l)), max(xs(ii), lam(l)), &
-                                        abs(dlt(ii, l))) / (dlt(jj, l) * dd(l))
-                end do
-                x1(i, j) = xs(ii) * c(jj) * s
-            end do
-            x1(i, i) = x1(i, i) + expm1(-xs(ii))
-        end do
-        if (dashpot) then
-            x1(0, 0) = sum(expm1(-lam(1:nr)) / dd(1:nr))
-            do jj = 1, m
-                x1(0, perm(jj)) = c(jj) * sum(expm1(-lam(1:nr)) / (dlt(jj, 1:nr) * dd(1:nr)))
-            end do
-            do ii = 1, m
-                s = 0.0_dp
-                do l = 1, nr
-                    s = s + exp_divided(min(xs(ii), lam(l)), max(xs(ii), lam(l)), &
-                                        abs(dlt(ii, l))) / dd(l)
-                end do
-                x1(perm(ii), 0) = xs(ii) * s
-            end do
-        else
-            ! w after the step: b.(E u); the old w does not enter.
-            x1(0, 0) = -1.0_dp
-            x1(0, 1:m) = matmul(gk / (ginf + sum(gk)), x1(1:m, 1:m)) + gk / (ginf + sum(gk))
-        end if
-    end subroutine free_increment
-
-    !> The tables of one speed v > 0 (v = 0: the elastic limit, every arm
-    !> and the dashpot relaxed within the step).  n: sites, which sets the
-    !> longest free run and so the number of binary powers.
-    pure subroutine build_tables(m, ginf, gk, tau, eta_p, v, dx, n, tb)
-        integer, intent(in) :: m, n
-        real(dp), intent(in) :: ginf, gk(m), tau(m), eta_p, v, dx
-        type(speed_tables), intent(out) :: tb
-        real(dp) :: dt
-        integer :: i, j, k
-
-        tb%m = m
-        tb%ginf = ginf
-        tb%nb = 1
-        do while (2**tb%nb <= n .and. tb%nb < 30)
-            tb%nb = tb%nb + 1
-        end do
-        allocate(tb%gk(m), tb%rate(m), tb%em1(m), tb%q(m), tb%a(m), tb%w1(m))
-        allocate(tb%epow(m, 0:NTAB), tb%em1pow(m, 0:NTAB))
-        allocate(tb%xp(0:m, 0:m, 0:tb%nb - 1), tb%wt(NTAB, 0:m))
-        tb%gk = gk
-        if (v > 0.0_dp) then
-            dt = dx / v
-            tb%rate = dt / tau
-            tb%em1 = expm1(-tb%rate)
-            tb%q = ramp_weight(tb%rate)
-            tb%eta_dt = eta_p / dt
-            call free_increment(m, ginf, gk, tb%rate, eta_p, dt, tb%xp(:, :, 0))
-        else
-            ! dt = infinity: arms follow w exactly (u = g in contact), the
-            ! free state relaxes to 0, the dashpot carries nothing.
-            tb%rate = huge(1.0_dp)
-            tb%em1 = -1.0_dp
-            tb%q = 1.0_dp
-            tb%eta_dt = 0.0_dp
-            tb%xp(:, :, 0) = 0.0_dp
-            do k = 0, m
-                tb%xp(k, k, 0) = -1.0_dp
-            end do
-        end if
-        ! a = 1 - e - q >= 0 with e - 1 = em1 kept accurate.
-        tb%a = max(-tb%em1 - tb%q, 0.0_dp)
-        ! e**j and e**j - 1 by recurrence: e**j - 1 = (e**(j-1) - 1) +
-        ! e**(j-1) (e - 1) adds terms of one sign, so it keeps full
-        ! relative accuracy for slow arms.
-        tb%epow(:, 0) = 1.0_dp
-        tb%em1pow(:, 0) = 0.0_dp
-        do j = 1, NTAB
-            tb%em1pow(:, j) = tb%em1pow(:, j - 1) + tb%epow(:, j - 1) * tb%em1
-            tb%epow(:, j) = tb%epow(:, j - 1) * (1.0_dp + tb%em1)
-        end do
-        ! E**(2p) - I = 2 (E**p - I) + (E**p - I)**2: row by row relative
-        ! accuracy is kept (each row is scaled by its own first factor).
-        do i = 1, tb%nb - 1
-            tb%xp(:, :, i) = 2.0_dp * tb%xp(:, :, i - 1) &
-                + matmul(tb%xp(:, :, i - 1), tb%xp(:, :, i - 1))
-        end do
-        ! w row of E**j, j = 1..NTAB: (E**(j+1))_w = (E**j)_w (I + X1).
-        tb%wt(1, :) = tb%xp(0, :, 0)
-        tb%wt(1, 0) = tb%wt(1, 0) + 1.0_dp
-        do j = 1, NTAB - 1
-            tb%wt(j + 1, :) = tb%wt(j, :) + matmul(tb%wt(j, :), tb%xp(:, :, 0))
-        end do
-        tb%w1w = tb%wt(1, 0)
-        tb%w1 = tb%wt(1, 1:m)
-        tb%c1 = tb%w1w + sum(tb%w1)
-    end subroutine build_tables
-
-    !> x <- E**nsteps x with E**nsteps - I applied as binary powers, the
-    !> increments added to r as well (the residual stays a sum of
-    !> increments; see the module comment).
-    pure subroutine free_advance(tb, nsteps, x, r)
-        type(speed_tables), intent(in) :: tb
-        integer, intent(in) :: nsteps
-        real(dp), intent(inout) :: x(0:tb%m), r(0:tb%m)
-        real(dp) :: dxv(0:tb%m), dxb(0:tb%m)
-        integer :: i, left, c
-
-        left = nsteps
-        i = 0
-        do while (left > 0)
-            if (btest(left, 0)) then
-                ! Two independent sums: a short dependency chain.
-                dxv = tb%xp(:, 0, i) * x(0)
-                dxb = 0.0_dp
-                do c = 1, tb%m - 1, 2
-                    dxv = dxv + tb%xp(:, c, i) * x(c)
-                    dxb = dxb + tb%xp(:, c + 1, i) * x(c + 1)
-                end do
-                if (mod(tb%m, 2) == 1) dxv = dxv + tb%xp(:, tb%m, i) * x(tb%m)
-                dxv = dxv + dxb
-                x = x + dxv
-                r = r + dxv
-            end if
-            left = left / 2
-            i = i + 1
-        end do
-    end subroutine free_advance
-
-    !> Append a run (len > 0 contact sites, < 0 free sites) to runs,
-    !> merging it with the previous run of the same kind.
-    pure subroutine add_run(nrun, runs, len)
-        integer, intent(inout) :: nrun, runs(:)
-        integer, intent(in) :: len
-
-        if (len == 0) return
-        if (nrun > 0) then
-            if ((runs(nrun) > 0) .eqv. (len > 0)) then
-                runs(nrun) = runs(nrun) + len
-                return
-            end if
-        end if
-        nrun = nrun + 1
-        runs(nrun) = len
-    end subroutine add_run
-
-    !> A free run from state x (w, u) at site s, known to be free: searches
-    !> the following sites with the table wt for the next contact site,
-    !> materialises the state before it and returns s there (or n + 1 at
-    !> the end of the profile).  Runs and residual are updated.  With
-    !> record, the free compression of every site of the run goes to wrec.
-    pure subroutine free_search(tb, n, zs, d, s, x, r, nrun, runs, record, wf_s, wrec)
-        type(speed_tables), intent(in) :: tb
-        integer, intent(in) :: n
-        real(dp), intent(in) :: zs(n), d, wf_s
-        integer, intent(inout) :: s, nrun, runs(:)
-        real(dp), intent(inout) :: x(0:tb%m), r(0:tb%m), wrec(:)
-        logical, intent(in) :: record
-        real(dp) :: wa(CHUNK), wb(CHUNK), wf
-        logical :: touch(CHUNK)
-        integer :: c, j0, j1, nj, jmax, hit, nfree, m
-
-        m = tb%m
-        wf = wf_s
-        do
-            ! Site s is free (its free compression is wf).  The free
-            ! compression j - 1 steps later is wt(j, :).x; CHUNK of them at
-            ! a time, as two independent sums (a short dependency chain).
-            if (record) wrec(s) = wf
-            jmax = min(NTAB, n - s + 1)
-            hit = 0
-            do j0 = 2, jmax, CHUNK
-                j1 = min(j0 + CHUNK - 1, jmax)
-                nj = j1 - j0 + 1
-                wa(1:nj) = tb%wt(j0:j1, 0) * x(0)
-                wb(1:nj) = 0.0_dp
-                do c = 1, m - 1, 2
-                    wa(1:nj) = wa(1:nj) + tb%wt(j0:j1, c) * x(c)
-                    wb(1:nj) = wb(1:nj) + tb%wt(j0:j1, c + 1) * x(c + 1)
-                end do
-                if (mod(m, 2) == 1) wa(1:nj) = wa(1:nj) + tb%wt(j0:j1, m) * x(m)
-                wa(1:nj) = wa(1:nj) + wb(1:nj)
-                touch(1:nj) = d - zs(s + j0 - 1:s + j1 - 1) > wa(1:nj)
-                if (any(touch(1:nj))) then
-                    hit = j0 - 1 + findloc(touch(1:nj), .true., dim=1)
-                    if (record) wrec(s + j0 - 1:s + hit - 2) = wa(1:hit - j0)
-                    exit
-                end if
-                if (record) wrec(s + j0 - 1:s + j1 - 1) = wa(1:nj)
-            end do
-            nfree = jmax
-            if (hit > 0) nfree = hit - 1
-            call free_advance(tb, nfree, x, r)
-            call add_run(nrun, runs, -nfree)
-            s = s + nfree
-            if (hit > 0 .or. s > n) return
-            ! NTAB free steps and no contact: test site s from the new state.
-            wf = tb%w1w * x(0) + dot_product(tb%w1, x(1:m))
-            if (d - zs(s) > wf) return
-        end do
-    end subroutine free_search
 
     ! ------------------------------------------------------------------
     ! The pass map's Jacobian and the Newton step
     ! ------------------------------------------------------------------
 
-    !> Y <- Y + X (I + Y): a free run whose propagator is I + X.
-    pure subroutine apply_free(ns, x, y)
-        integer, intent(in) :: ns
-        real(dp), intent(in) :: x(ns, ns)
-        real(dp), intent(inout) :: y(ns, ns)
-
-        y = y + x + matmul(x, y)
-    end subroutine apply_free
-
-    !> Y = P - I of one pass with the given runs (docs/model.md section 8:
-    !> for fixed contact sites a pass is affine in the starting state).
-    !> T = I + Y is the derivative of the state with respect to x0.
-    !> A contact run of len sites: the first step takes w_old from T's w
-    !> row, then w = g (w row of T zero) and each arm decays by e_k:
-    !>   T_k <- e_k**len T_k + e_k**(len-1) a_k T_w.
-    !> A free run of len sites: T <- E**len T, by binary powers.
-    pure subroutine pass_jacobian(tb, nrun, runs, y)
+    !> Derivatives of one pass with the given runs with respect to its
+    !> start state x0 (docs/model.md section 8: for fixed contact and
+    !> clipped sites a pass is affine in x0):
+    !>  - y(:, 1:ns), the columns cols(1:ns) of Y = P - I that the Newton
+    !>    step needs (module comment): with full, every column (w's too);
+    !>    otherwise the arms', those that have forgotten x0 by the end of a
+    !>    first contact run being dropped after it;
+    !>  - gtot(1:2, 0:m) = d(sum f)/dx0 and d(sum f*slope)/dx0 for every
+    !>    component (the dropped arms' from the first run, where they act;
+    !>    w's only with full).
+    !> T = I + Y is the derivative of the state, and a run whose linear
+    !> part is M takes Y to M Y + (M - I):
+    !>   contact run of len sites from site s: the first step takes w_old
+    !>   from T's w row, then w = g (w row of T zero) and each arm decays
+    !>   by e_k,
+    !>     T_k <- e_k**len T_k + e_k**(len-1) a_k T_w;
+    !>   the strains' derivatives are dv_k = e_k T_k + (p_k - e_k) T_w at s
+    !>   and e_k**j dv_k j sites on, so its forces contribute
+    !>     d(sum f)       = -eta_p/dt T_w      - sum_k G_k S_k dv_k,
+    !>     d(sum f slope) = -eta_p/dt T_w sl_s - sum_k G_k Q_k dv_k,
+    !>   S_k = sum_j e_k**j and Q_k = sum_j e_k**j sl_s+j over its unclipped
+    !>   sites: closed forms ((e_k**len - 1)/(e_k - 1), R_k,s - e_k**len
+    !>   R_k,s+len) less the clipped sites' terms;
+    !>   free run of len sites: T <- E**len T, by binary powers.
+    pure subroutine pass_derivatives(tb, ss, nrun, runs, nclip, clip, full, ns, cols, y, &
+                                     gtot)
         type(speed_tables), intent(in) :: tb
-        integer, intent(in) :: nrun, runs(nrun)
-        real(dp), intent(out) :: y(0:tb%m, 0:tb%m)
-        real(dp) :: tw(0:tb%m), ep, ep1, em
-        integer :: ir, len, k, m, i
+        real(dp), intent(in) :: ss(:)
+        integer, intent(in) :: nrun, runs(nrun), nclip, clip(:)
+        logical, intent(in) :: full
+        integer, intent(out) :: ns, cols(tb%m + 1)
+        real(dp), intent(out) :: y(0:tb%ms - 1, tb%m + 1), gtot(2, 0:tb%m)
+        real(dp) :: t(0:tb%ms - 1, tb%m + 1), ep(0:tb%ms - 1), ep1a(0:tb%ms - 1)
+        real(dp) :: e(tb%m), sk(tb%m), qk(tb%m), as(tb%m), aq(tb%m)
+        real(dp) :: tw, ej, bs, bq, eta_s, eta_q, g1, g2
+        integer :: ir, len, k, m, i, j, c, s, ic, jj, nkeep
 
         m = tb%m
+        if (full) then
+            ns = m + 1
+            cols = [(k, k = 0, m)]
+        else
+            ns = m
+            cols(1:m) = [(k, k = 1, m)]
+        end if
         y = 0.0_dp
+        gtot = 0.0_dp
+        ep = 0.0_dp
+        ep1a = 0.0_dp
+        e = tb%epow(:, 1)
+        s = 1
+        ic = 1
         do ir = 1, nrun
             len = runs(ir)
             if (len > 0) then
-                tw = y(0, :)
-                tw(0) = tw(0) + 1.0_dp
+                ! The run's force sums, then its clipped sites taken out.
                 do k = 1, m
-                    if (len <= NTAB) then
-                        ep = tb%epow(k, len)
-                        ep1 = tb%epow(k, len - 1)
-                        em = tb%em1pow(k, len)
+                    if (tb%em1(k) < 0.0_dp) then
+                        sk(k) = em1pow_n(tb, k, len) / tb%em1(k)
                     else
-                        ep = exp(-len * tb%rate(k))
-                        ep1 = exp(-(len - 1) * tb%rate(k))
-                        em = expm1(-len * tb%rate(k))
+                        sk(k) = real(len, dp)
                     end if
-                    y(k, :) = ep * y(k, :) + (ep1 * tb%a(k)) * tw
-                    y(k, k) = y(k, k) + em
+                    qk(k) = tb%rk(k, s) - epow_n(tb, k, len) * tb%rk(k, s + len)
                 end do
-                y(0, :) = 0.0_dp
-                y(0, 0) = -1.0_dp
+                eta_s = tb%eta_dt
+                eta_q = tb%eta_dt * ss(s)
+                do while (ic <= nclip)
+                    if (clip(ic) >= s + len) exit
+                    jj = clip(ic) - s
+                    do k = 1, m
+                        ej = epow_n(tb, k, jj)
+                        sk(k) = sk(k) - ej
+                        qk(k) = qk(k) - ej * ss(clip(ic))
+                    end do
+                    if (jj == 0) then
+                        eta_s = 0.0_dp
+                        eta_q = 0.0_dp
+                    end if
+                    ic = ic + 1
+                end do
+                as = tb%gk * sk * e
+                aq = tb%gk * qk * e
+                bs = arm_sum(m, tb%gk * sk, tb%p - e)
+                bq = arm_sum(m, tb%gk * qk, tb%p - e)
+                do j = 1, ns
+                    c = cols(j)
+                    tw = y(0, j)
+                    if (c == 0) tw = tw + 1.0_dp
+                    g1 = arm_sum(m, as, y(1:m, j))
+                    g2 = arm_sum(m, aq, y(1:m, j))
+                    if (c > 0) then
+                        g1 = g1 + as(c)
+                        g2 = g2 + aq(c)
+                    end if
+                    gtot(1, c) = gtot(1, c) - ((eta_s + bs) * tw + g1)
+                    gtot(2, c) = gtot(2, c) - ((eta_q + bq) * tw + g2)
+                end do
+                ! The run's factors per arm row (0 in the w row and padding).
+                do k = 1, m
+                    ep(k) = epow_n(tb, k, len)
+                    ep1a(k) = epow_n(tb, k, len - 1) * tb%a(k)
+                end do
+                do j = 1, ns
+                    c = cols(j)
+                    tw = y(0, j)
+                    if (c == 0) tw = tw + 1.0_dp
+                    y(:, j) = ep * y(:, j) + ep1a * tw
+                    if (c > 0) y(c, j) = y(c, j) + em1pow_n(tb, c, len)
+                    if (c == 0) y(0, j) = -1.0_dp
+                end do
+                if (ir == 1 .and. .not. full) then
+                    ! Arms that have forgotten x0 leave the system.
+                    nkeep = 0
+                    do j = 1, ns
+                        if (epow_n(tb, cols(j), len) < NEGLIGIBLE) cycle
+                        nkeep = nkeep + 1
+                        cols(nkeep) = cols(j)
+                        y(:, nkeep) = y(:, j)
+                    end do
+                    ns = nkeep
+                end if
             else
-                len = -len
                 i = 0
-                do while (len > 0)
-                    if (btest(len, 0)) call apply_free(m + 1, tb%xp(:, :, i), y)
-                    len = len / 2
+                do while (-len > 0)
+                    if (btest(-len, 0)) then
+                        ! Y <- Y + X (Y + I): E**p T - I with T = I + Y (the
+                        ! columns' updates independent, rows vectorised).
+                        t(:, 1:ns) = y(:, 1:ns)
+                        do j = 1, ns
+                            t(cols(j), j) = t(cols(j), j) + 1.0_dp
+                        end do
+                        do c = 0, m
+                            do j = 1, ns
+                                y(:, j) = y(:, j) + tb%xq(:, c, i) * t(c, j)
+                            end do
+                        end do
+                    end if
+                    len = -((-len) / 2)
                     i = i + 1
                 end do
             end if
+            s = s + abs(runs(ir))
         end do
-    end subroutine pass_jacobian
+    end subroutine pass_derivatives
+
     !> LU factorisation with partial pivoting of a (n, n), rows first
     !> scaled to unit maximum (the rows of P - I carry each arm's own rate,
     !> which spans as many decades as the relaxation times).  ok is false
@@ -704,254 +323,288 @@ contains
     end subroutine lu_solve
 
     ! ------------------------------------------------------------------
-    ! All lanes of one speed
+    ! The steady state of one lane
     ! ------------------------------------------------------------------
 
-    !> Steady states of the nd indentations d at one speed (tables tb), on
-    !> a profile in visiting order (zs heights, ss forward slopes; the
-    !> deepest site last when periodic).  Totals per lane: ps = sum f per
-    !> 4 dx (Pa m), pxs = sum f*slope, nc contact sites, s2 sum of slope**2
-    !> over them; passes: passes taken (negative: no convergence).
+    !> Steady state of one case: indentation d at the speed of tb, on a
+    !> profile in visiting order (zs heights, ss forward slopes, padded by
+    !> CHUNK sites; the deepest site last when periodic).  Totals tot =
+    !> (sum f per 4 dx (Pa m), sum f*slope, contact sites, sum slope**2
+    !> over them); passes: passes taken (negative: no convergence).
     !> Periodic: the fixed point of one pass by Newton steps on the pass
-    !> map (module comment); the totals are those of the last pass, whose
-    !> correction was below STEADY_TOL g_max.  Otherwise one pass of
-    !> undeformed material.  With record (nd = 1), w, f per 4 dx and the
-    !> contact flag of every visited site of the last pass.
-    subroutine solve_speed(tb, n, zs, ss, periodic, nd, d, ps_out, pxs_out, nc_out, &
-                           s2_out, passes, record, wrec, frec, crec, probe_x0, probe_r, &
-                           probe_y, probe_runs)
+    !> map (module comment).  A Newton step dl from a pass is accepted
+    !> without another pass when the pass proves that the contact set and
+    !> the clipped sites stay the same at x0 + dl: every step's linear
+    !> part is non-expansive in the max norm (contact steps are convex
+    !> combinations, E >= 0 with rows summing to at most 1), so no state
+    !> along the pass moves by more than |dl|, no free compression by more
+    !> than |dl| and no force by more than kf |dl|; if every site's margin
+    !> exceeds twice that, the affine map is the same, x0 + dl is its
+    !> fixed point and the totals there are the pass's plus their
+    !> derivatives times dl.  Otherwise (or when dl is below STEADY_TOL
+    !> g_max) the next pass starts from x0 + dl, and the totals are those
+    !> of the last pass.  Not periodic: one pass of undeformed material.
+    !> With record, w, f per 4 dx and the contact flag of every visited
+    !> site of the last pass, which then always starts at the fixed point.
+    subroutine solve_lane(tb, n, zs, ss, s2c, zsort, csort, periodic, d, tot, passes, record, &
+                          wrec, frec, crec)
         type(speed_tables), intent(in) :: tb
-        integer, intent(in) :: n, nd
-        real(dp), intent(in) :: zs(n), ss(n), d(nd)
+        integer, intent(in) :: n
+        real(dp), intent(in) :: zs(:), ss(:), s2c(0:), zsort(:), csort(0:), d
         logical, intent(in) :: periodic, record
-        real(dp), intent(out) :: ps_out(nd), pxs_out(nd), nc_out(nd), s2_out(nd)
-        integer, intent(out) :: passes(nd)
+        real(dp), intent(out) :: tot(4)
+        integer, intent(out) :: passes
         real(dp), intent(inout) :: wrec(:), frec(:)
         integer, intent(inout) :: crec(:)
-        ! Probe (tests only, nd = 1): one periodic pass from probe_x0;
-        ! returns its residual x_N - x_0, P - I of its runs, and the runs.
-        real(dp), intent(in), optional :: probe_x0(0:tb%m)
-        real(dp), intent(out), optional :: probe_r(0:tb%m), probe_y(0:tb%m, 0:tb%m)
-        integer, intent(out), optional :: probe_runs(n + 1)
-        ! Newton state of every lane: starting state, factors of P - I and
-        ! the runs they belong to.
-        real(dp) :: x0(0:tb%m, nd), jac(0:tb%m, 0:tb%m, nd), rowscale(0:tb%m, nd)
-        real(dp) :: gmax(nd)
-        integer :: piv(0:tb%m, nd), runs_y(n, nd), nrun_y(nd)
-        ! The slots: lane, site s, pending contact run, runs so far, state
-        ! (w and the arms' strains v = u - w), residual (rw, ru), totals,
-        ! and wf, the free compression at site s.  Slot arrays have
-        ! compile-time sizes so that the compiler knows they do not overlap.
-        integer :: lane(LANES), s(LANES), crun(LANES), nrun(LANES), runs(n, LANES)
-        logical :: active(LANES), attend(LANES)
-        real(dp) :: w(LANES), v(LANES, MAX_ARMS), rw(LANES), ru(LANES, MAX_ARMS)
-        real(dp) :: ps(LANES), pxs(LANES), nc(LANES), s2(LANES), dl(LANES)
-        real(dp) :: g(LANES), sl(LANES), wf(LANES), cm(LANES), f(LANES)
-        integer :: site(LANES), step(LANES), m, b, next
+        real(dp) :: x0(0:tb%m), x(0:tb%m), r(0:tb%m), dl(0:tb%m), y(0:tb%ms - 1, tb%m + 1)
+        real(dp) :: jac(tb%m + 1, tb%m + 1), rowscale(tb%m + 1), rhs(tb%m + 1)
+        real(dp) :: gtot(2, 0:tb%m), gmax, mg, mf, step, tau, cmarg(MAX_CRIT)
+        integer :: runs(n), runs_y(n), clip(MAX_CLIP), clip_y(MAX_CLIP)
+        integer :: ncrit, csite(MAX_CRIT), ckind(MAX_CRIT)
+        integer :: nrun, nrun_y, nclip, nclip_y, cols(tb%m + 1), piv(tb%m + 1)
+        integer :: ns, m, i, j
+        logical :: ok
 
         m = tb%m
-        ps_out = 0.0_dp
-        pxs_out = 0.0_dp
-        nc_out = 0.0_dp
-        s2_out = 0.0_dp
+        gmax = d - zs(n)
+        x0 = 0.0_dp
+        if (periodic .and. gmax > 0.0_dp) then
+            x0(0) = gmax
+            call guess_arms(tb, n, zs, zsort, csort, d, x0(1:m))
+        end if
+        tau = CRIT_REL * gmax
         passes = 0
-        w = 0.0_dp
-        v = 0.0_dp
-        rw = 0.0_dp
-        ru = 0.0_dp
-        next = 1
-        do b = 1, LANES
-            call load_next(b)
-        end do
+        nrun_y = -1
+        nclip_y = -2
+        ns = 0
+        ok = .true.
         do
-            ! Interference at every slot's site.  Slots at the end of a
-            ! pass or at a free site are attended to one by one: Newton
-            ! step and next pass, or free run to the next contact site.
-            site = min(s, n)
-            g = merge(dl - zs(site), 0.0_dp, active)
-            sl = merge(ss(site), 0.0_dp, active)
-            attend = active .and. (s > n .or. .not. g > wf)
-            if (any(attend)) then
-                do b = 1, LANES
-                    if (attend(b)) call attend_slot(b)
+            x = x0
+            call lane_pass(tb, n, zs, ss, s2c, d, tau, x, r, tot, nrun, runs, mg, mf, nclip, &
+                           clip, ncrit, csite, ckind, cmarg, record, wrec, frec, crec)
+            passes = passes + 1
+            if (.not. (periodic .and. gmax > 0.0_dp)) return
+            if (.not. same_sets()) then
+                ! A new contact set: the pass map of this one.
+                call pass_derivatives(tb, ss, nrun, runs(1:nrun), max(nclip, 0), clip, &
+                                      runs(nrun) < 0, ns, cols, y, gtot)
+                do i = 1, ns
+                    jac(i, 1:ns) = y(cols(i), 1:ns)
                 end do
-                if (.not. any(active)) exit
+                if (ns > 0) call lu_factor(ns, jac(1:ns, 1:ns), rowscale(1:ns), piv(1:ns), ok)
+                nrun_y = nrun
+                runs_y(1:nrun) = runs(1:nrun)
+                nclip_y = nclip
+                if (nclip > 0) clip_y(1:nclip) = clip(1:nclip)
             end if
-            ! Every active slot is now at a contact site: one vector step.
-            cm = merge(1.0_dp, 0.0_dp, active)
-            call block_contact_step(m, tb%ginf, tb%eta_dt, tb%c1, tb%em1, tb%q, tb%gk, &
-                                    tb%w1, cm, g, sl, w, v, rw, ru, ps, pxs, nc, s2, f, wf)
-            if (record) then
-                do b = 1, LANES
-                    if (active(b)) then
-                        wrec(s(b)) = g(b)
-                        frec(s(b)) = f(b)
-                        crec(s(b)) = 1
-                    end if
-                end do
+            if (.not. ok) exit
+            do i = 1, ns
+                rhs(i) = -r(cols(i))
+            end do
+            if (ns > 0) call lu_solve(ns, jac(1:ns, 1:ns), rowscale(1:ns), piv(1:ns), rhs(1:ns))
+            ! The components outside the system: (P - I) e_c = -e_c for the
+            ! forgotten columns, so x_c moves by r_c + (live columns' row c).
+            dl = r
+            do j = 1, ns
+                dl = dl + y(0:m, j) * rhs(j)
+            end do
+            do i = 1, ns
+                dl(cols(i)) = rhs(i)
+            end do
+            if (runs(nrun) > 0) dl(0) = gmax - x0(0)
+            step = maxval(abs(dl))
+            if (step <= STEADY_TOL * gmax) return
+            if (.not. record .and. nclip >= 0) then
+                if (sets_kept()) then
+                    ! The same affine map at x0 + dl: its fixed point.
+                    tot(1) = tot(1) + arm_sum(m + 1, gtot(1, :), dl)
+                    tot(2) = tot(2) + arm_sum(m + 1, gtot(2, :), dl)
+                    return
+                end if
             end if
-            step = merge(1, 0, active)
-            crun = crun + step
-            s = s + step
+            if (passes >= MAX_PASSES) exit
+            x0 = x0 + dl
         end do
+        passes = -passes
 
     contains
 
-        !> Bring slot b to a contact site: end passes (Newton steps) and
-        !> free runs until its site s is in contact, or retire it.
-        subroutine attend_slot(b)
-            integer, intent(in) :: b
+        !> Whether the contact set and the clipped sites stay the same at
+        !> x0 + dl: every margin twice the bound of its change, or, for a
+        !> step below the listing threshold, the listed sites' exact
+        !> changes below their margins (the others' margins exceed tau).
+        logical function sets_kept()
+            sets_kept = 2.0_dp * step < mg .and. 2.0_dp * tb%kf * step < mf
+            if (sets_kept .or. ncrit < 0) return
+            if (.not. SAFETY * step < tau) return
+            sets_kept = listed_sites_kept(tb, nrun, runs(1:nrun), ncrit, csite, ckind, cmarg, &
+                                          dl, gmax)
+        end function sets_kept
 
-            do
-                if (s(b) > n) then
-                    call end_pass(b)
-                    if (.not. active(b)) return
-                end if
-                g(b) = dl(b) - zs(s(b))
-                if (g(b) > wf(b)) exit
-                call slot_free(b)
-                if (s(b) <= n) exit
-            end do
-            g(b) = dl(b) - zs(s(b))
-            sl(b) = ss(s(b))
-        end subroutine attend_slot
+        logical function same_sets()
+            same_sets = nrun == nrun_y .and. nclip == nclip_y
+            if (same_sets) same_sets = all(runs(1:nrun) == runs_y(1:nrun))
+            if (same_sets .and. nclip > 0) same_sets = all(clip(1:nclip) == clip_y(1:nclip))
+        end function same_sets
 
-        !> Give slot b the next lane of the speed, or retire it (zero
-        !> state, so that the vector step leaves it unchanged).
-        subroutine load_next(b)
-            integer, intent(in) :: b
-            integer :: l
+    end subroutine solve_lane
 
-            if (next > nd) then
-                active(b) = .false.
-                lane(b) = 0
-                s(b) = n + 1
-                w(b) = 0.0_dp
-                v(b, :) = 0.0_dp
-                g(b) = 0.0_dp
-                sl(b) = 0.0_dp
-                wf(b) = 0.0_dp
-                return
-            end if
-            l = next
-            next = next + 1
-            lane(b) = l
-            active(b) = .true.
-            gmax(l) = d(l) - zs(n)
-            x0(:, l) = 0.0_dp
-            if (periodic .and. gmax(l) > 0.0_dp) then
-                ! Guess: the deepest site just compressed, the arms at the
-                ! mean interference.
-                x0(0, l) = gmax(l)
-                x0(1:m, l) = sum(max(d(l) - zs, 0.0_dp)) / n
-            end if
-            if (present(probe_x0)) x0(:, l) = probe_x0
-            nrun_y(l) = -1
-            call start_pass(b)
-        end subroutine load_next
+    !> Whether a step dl of the start state changes none of the listed
+    !> margins (sites csite, kinds ckind, margins cmarg, in site order) by
+    !> as much as the margin: the change of each is exact (the pass is
+    !> affine for its runs), dl carried run by run as the state's change:
+    !>   contact run from s: dv_k = e_k dx_k + (p_k - e_k) dx_w; the test
+    !>   at site s + j + 1 moves by sum_k w1_k e_k**j dv_k, the force at
+    !>   s + j by -sum_k G_k e_k**j dv_k (less eta_p/dt dx_w at j = 0);
+    !>   after it dx = (0, e**(len-1) dv);
+    !>   free run entered at dx: the test j sites on moves by the w row of
+    !>   E**j dx (the table wt, re-anchored every NTAB sites); after it
+    !>   dx = E**len dx.
+    pure logical function listed_sites_kept(tb, nrun, runs, ncrit, csite, ckind, cmarg, dl, &
+                                            gmax) result(kept)
+        type(speed_tables), intent(in) :: tb
+        integer, intent(in) :: nrun, runs(nrun), ncrit, csite(:), ckind(:)
+        real(dp), intent(in) :: cmarg(:), dl(0:tb%m), gmax
+        real(dp) :: dx(0:tb%m), da(0:tb%m), dum(0:tb%m), dv(tb%m), e(tb%m), ej(tb%m), change
+        integer :: ir, len, s, t, ic, i, j, k, anchor, m
 
-        !> Start a pass of slot b's lane from its x0 = (w, u).
-        subroutine start_pass(b)
-            integer, intent(in) :: b
-            integer :: l
-
-            l = lane(b)
-            dl(b) = d(l)
-            w(b) = x0(0, l)
-            v(b, :) = 0.0_dp
-            v(b, 1:m) = x0(1:m, l) - x0(0, l)
-            wf(b) = tb%w1w * x0(0, l) + dot_product(tb%w1, x0(1:m, l))
-            rw(b) = 0.0_dp
-            ru(b, :) = 0.0_dp
-            ps(b) = 0.0_dp
-            pxs(b) = 0.0_dp
-            nc(b) = 0.0_dp
-            s2(b) = 0.0_dp
-            nrun(b) = 0
-            crun(b) = 0
-            s(b) = 1
-            if (record) then
-                frec = 0.0_dp
-                crec = 0
-            end if
-        end subroutine start_pass
-
-        !> Slot b's site is free: its free run, to the next contact site
-        !> (or the end of the pass), in the (w, u) state of the tables.
-        subroutine slot_free(b)
-            integer, intent(in) :: b
-            real(dp) :: x(0:m), r(0:m)
-
-            call add_run(nrun(b), runs(:, b), crun(b))
-            crun(b) = 0
-            x(0) = w(b)
-            x(1:m) = v(b, 1:m) + w(b)
-            r = 0.0_dp
-            call free_search(tb, n, zs, dl(b), s(b), x, r, nrun(b), runs(:, b), &
-                             record, wf(b), wrec)
-            w(b) = x(0)
-            v(b, 1:m) = x(1:m) - x(0)
-            rw(b) = rw(b) + r(0)
-            ru(b, 1:m) = ru(b, 1:m) + r(1:m)
-        end subroutine slot_free
-
-        !> Slot b has finished a pass: the Newton step for its lane, then
-        !> another pass, or the lane's totals and the next lane.
-        subroutine end_pass(b)
-            integer, intent(in) :: b
-            real(dp) :: r(0:m)
-            integer :: l, nr
-            logical :: same, ok
-
-            l = lane(b)
-            call add_run(nrun(b), runs(:, b), crun(b))
-            crun(b) = 0
-            passes(l) = passes(l) + 1
-            if (present(probe_x0)) then
-                probe_r(0) = rw(b)
-                probe_r(1:m) = ru(b, 1:m)
-                call pass_jacobian(tb, nrun(b), runs(1:nrun(b), b), probe_y)
-                probe_runs = 0
-                probe_runs(1) = nrun(b)
-                probe_runs(2:nrun(b) + 1) = runs(1:nrun(b), b)
-                call load_next(b)
-                return
-            end if
-            if (periodic .and. gmax(l) > 0.0_dp) then
-                nr = nrun(b)
-                same = nr == nrun_y(l)
-                if (same) same = all(runs(1:nr, b) == runs_y(1:nr, l))
-                ok = .true.
-                if (.not. same) then
-                    ! A new contact set: the pass map of this one.
-                    call pass_jacobian(tb, nr, runs(1:nr, b), jac(:, :, l))
-                    call lu_factor(m + 1, jac(:, :, l), rowscale(:, l), piv(:, l), ok)
-                    nrun_y(l) = nr
-                    runs_y(1:nr, l) = runs(1:nr, b)
-                end if
-                if (ok) then
-                    r(0) = -rw(b)
-                    r(1:m) = -ru(b, 1:m)
-                    call lu_solve(m + 1, jac(:, :, l), rowscale(:, l), piv(:, l), r)
-                    if (.not. maxval(abs(r)) <= STEADY_TOL * gmax(l)) then
-                        if (passes(l) < MAX_PASSES) then
-                            x0(:, l) = x0(:, l) + r
-                            call start_pass(b)
-                            return
-                        end if
-                        ok = .false.
+        m = tb%m
+        kept = .false.
+        e = tb%epow(:, 1)
+        dx = dl
+        ic = 1
+        s = 1
+        do ir = 1, nrun
+            len = runs(ir)
+            if (len > 0) then
+                t = s + len - 1
+                dv = e * dx(1:m) + (tb%p - e) * dx(0)
+                if (ir == 1 .and. ic <= ncrit) then
+                    ! the first site's test: one free step from x0
+                    if (csite(ic) == 1 .and. ckind(ic) == CRIT_TEST) then
+                        change = tb%w1w * dx(0) + arm_sum(m, tb%w1, dx(1:m))
+                        if (.not. changes_less(change, cmarg(ic))) return
+                        ic = ic + 1
                     end if
                 end if
-                if (.not. ok) passes(l) = -passes(l)
+                do while (ic <= ncrit)
+                    i = csite(ic)
+                    if (i > t + 1) exit
+                    if (ckind(ic) == CRIT_TEST) then
+                        j = i - 1 - s
+                        do k = 1, m
+                            ej(k) = epow_n(tb, k, j)
+                        end do
+                        change = arm_sum(m, tb%w1 * ej, dv)
+                    else
+                        j = i - s
+                        do k = 1, m
+                            ej(k) = epow_n(tb, k, j)
+                        end do
+                        change = -arm_sum(m, tb%gk * ej, dv)
+                        if (j == 0) change = change - tb%eta_dt * dx(0)
+                    end if
+                    if (.not. changes_less(change, cmarg(ic))) return
+                    ic = ic + 1
+                end do
+                do k = 1, m
+                    ej(k) = epow_n(tb, k, len - 1)
+                end do
+                dx(0) = 0.0_dp
+                dx(1:m) = ej * dv
+            else
+                t = s - len - 1
+                anchor = s - 1
+                da = dx
+                do while (ic <= ncrit)
+                    i = csite(ic)
+                    if (i > t + 1 .or. (i == t + 1 .and. ckind(ic) /= CRIT_TEST)) exit
+                    j = i - anchor
+                    do while (j > NTAB)
+                        call free_advance(tb, NTAB, da, dum)
+                        anchor = anchor + NTAB
+                        j = j - NTAB
+                    end do
+                    change = arm_sum(m + 1, tb%wt(j, :), da)
+                    if (.not. changes_less(change, cmarg(ic))) return
+                    ic = ic + 1
+                end do
+                call free_advance(tb, -len, dx, dum)
             end if
-            ps_out(l) = ps(b)
-            pxs_out(l) = pxs(b)
-            nc_out(l) = nc(b)
-            s2_out(l) = s2(b)
-            call load_next(b)
-        end subroutine end_pass
+            s = s + abs(len)
+        end do
+        kept = .true.
 
-    end subroutine solve_speed
+    contains
+
+        pure logical function changes_less(change, margin)
+            real(dp), intent(in) :: change, margin
+            changes_less = SAFETY * abs(change) + ROUNDING * gmax < margin
+        end function changes_less
+
+    end function listed_sites_kept
+
+    !> The start state's arms for the first pass (x0 after the deepest
+    !> site, where w = g_max).  In the steady state every arm's mean over
+    !> the pass equals the mean compression <w>; an arm much slower than a
+    !> pass sits there, a fast one follows w to g_max.  <w> is taken from
+    !> the frozen-arm model: free sites keep rho U (rho the free plateau,
+    !> the w row sum of E**NTAB), so U = mean(max(g, rho U)), solved
+    !> exactly on the sorted profile (zsort ascending, csort its prefix
+    !> sums).  Each arm is then its own filter of w = max(g, rho U) over
+    !> the NTAB sites before the deepest one (the contact step's weights),
+    !> the rest of its memory at U.  A guess only: the Newton steps do not
+    !> depend on it, their number does (measured on the benchmark grid:
+    !> 2.9 passes per case from the mean interference, 2.2 from this).
+    pure subroutine guess_arms(tb, n, zs, zsort, csort, d, u)
+        type(speed_tables), intent(in) :: tb
+        integer, intent(in) :: n
+        real(dp), intent(in) :: zs(:), zsort(:), csort(0:), d
+        real(dp), intent(out) :: u(tb%m)
+        real(dp) :: rho, plateau, w0, w1, acc(tb%m), acb(tb%m)
+        integer :: lo, hi, k, j, jm
+
+        rho = tb%rho
+        ! smallest k with rho U_k >= g_(k+1), U_k = S_k/(n - (n-k) rho),
+        ! S_k = sum of the k largest interferences
+        lo = 0
+        hi = n
+        do while (lo < hi)
+            k = (lo + hi) / 2
+            if (rho * plateau_u(k) >= d - zsort(k + 1)) then
+                hi = k
+            else
+                lo = k + 1
+            end if
+        end do
+        plateau = rho * plateau_u(lo)
+        jm = min(n - 1, NTAB)
+        acc = 0.0_dp
+        acb = 0.0_dp
+        do j = 0, jm - 1
+            w0 = max(d - zs(n - j), plateau)
+            w1 = max(d - zs(n - j - 1), plateau)
+            if (mod(j, 2) == 0) then
+                acc = acc + tb%epow(:, j) * (tb%a * w1 + tb%q * w0)
+            else
+                acb = acb + tb%epow(:, j) * (tb%a * w1 + tb%q * w0)
+            end if
+        end do
+        u = (acc + acb) + tb%epow(:, jm) * plateau_u(lo)
+
+    contains
+
+        pure real(dp) function plateau_u(kk)
+            integer, intent(in) :: kk
+            if (kk >= n) then
+                plateau_u = (n * d - csort(n)) / n
+            else
+                plateau_u = (kk * d - csort(kk)) / (n - (n - kk) * rho)
+            end if
+        end function plateau_u
+
+    end subroutine guess_arms
+
 
     ! ------------------------------------------------------------------
     ! Profile order and the drivers
@@ -1004,6 +657,94 @@ contains
         end if
     end function check_args
 
+    !> a sorted in increasing order (heapsort).
+    pure subroutine heap_sort(n, a)
+        integer, intent(in) :: n
+        real(dp), intent(inout) :: a(n)
+        real(dp) :: t
+        integer :: i, last
+
+        do i = n / 2, 1, -1
+            call sift_down(n, a, i, n)
+        end do
+        do last = n, 2, -1
+            t = a(1)
+            a(1) = a(last)
+            a(last) = t
+            call sift_down(n, a, 1, last - 1)
+        end do
+    end subroutine heap_sort
+
+    !> Restore the max-heap a(first:last) below its root first.
+    pure subroutine sift_down(n, a, first, last)
+        integer, intent(in) :: n, first, last
+        real(dp), intent(inout) :: a(n)
+        integer :: root, child
+        real(dp) :: t
+
+        root = first
+        do
+            child = 2 * root
+            if (child > last) exit
+            if (child < last) then
+                if (a(child + 1) > a(child)) child = child + 1
+            end if
+            if (.not. a(child) > a(root)) exit
+            t = a(root)
+            a(root) = a(child)
+            a(child) = t
+            root = child
+        end do
+    end subroutine sift_down
+
+    !> The arms in decreasing rate (increasing tau, stable): the order of
+    !> the tables (pyfric_prony_runs.f90).
+    pure subroutine arm_order(m, tau, perm)
+        integer, intent(in) :: m
+        real(dp), intent(in) :: tau(m)
+        integer, intent(out) :: perm(m)
+        integer :: i, j, k
+
+        perm = [(k, k = 1, m)]
+        do i = 2, m
+            j = i
+            do while (j > 1)
+                if (tau(perm(j - 1)) <= tau(perm(j))) exit
+                k = perm(j)
+                perm(j) = perm(j - 1)
+                perm(j - 1) = k
+                j = j - 1
+            end do
+        end do
+    end subroutine arm_order
+
+    !> The profile and its forward slopes in visiting order, padded by
+    !> CHUNK sites (the last height repeated, slope 0) for the runs'
+    !> scans, and the prefix sums of the slopes' squares.
+    pure subroutine ordered_profile(n, z0, dx, periodic, order, zs, ss, s2c, zsort, csort)
+        integer, intent(in) :: n
+        real(dp), intent(in) :: z0(n), dx
+        logical, intent(in) :: periodic
+        integer, intent(out) :: order(n)
+        real(dp), intent(out) :: zs(n + CHUNK), ss(n + CHUNK), s2c(0:n), zsort(n), csort(0:n)
+        real(dp) :: slope(n)
+        integer :: i
+
+        call visiting_order(n, z0, dx, periodic, order, slope)
+        zs(1:n) = z0(order)
+        ss(1:n) = slope(order)
+        zs(n + 1:) = zs(n)
+        ss(n + 1:) = 0.0_dp
+        s2c(0) = 0.0_dp
+        csort(0) = 0.0_dp
+        zsort = z0
+        call heap_sort(n, zsort)
+        do i = 1, n
+            s2c(i) = s2c(i - 1) + ss(i) * ss(i)
+            csort(i) = csort(i - 1) + zsort(i)
+        end do
+    end subroutine ordered_profile
+
     !> Steady states for the grid d(nd) x v(nv) on one profile (the
     !> computation behind pyfric._kernels.prony_grid, whose comment
     !> describes the arguments).  Totals per case: fn = sum f (N), fxs =
@@ -1017,8 +758,8 @@ contains
         real(dp), intent(out) :: fn(nd, nv), fxs(nd, nv), nc(nd, nv), s2(nd, nv)
         integer, intent(out) :: passes(nd, nv), status
         type(speed_tables) :: tb
-        real(dp) :: zs(n), ss(n), slope(n), wdum(1), fdum(1)
-        integer :: order(n), cdum(1), j
+        real(dp) :: zs(n + CHUNK), ss(n + CHUNK), s2c(0:n), zsort(n), csort(0:n), tot(4), wdum(1), fdum(1)
+        integer :: order(n), perm(m), cdum(1), i, j
 
         fn = 0.0_dp
         fxs = 0.0_dp
@@ -1029,17 +770,20 @@ contains
         if (status /= 0) return
         if (ieee_support_underflow_control(dx)) &
             call ieee_set_underflow_mode(gradual=.false.)
-        call visiting_order(n, z0, dx, periodic, order, slope)
-        zs = z0(order)
-        ss = slope(order)
+        call ordered_profile(n, z0, dx, periodic, order, zs, ss, s2c, zsort, csort)
+        call arm_order(m, tau, perm)
         do j = 1, nv
-            call build_tables(m, ginf, gk, tau, eta_p, v(j), dx, n, tb)
-            call solve_speed(tb, n, zs, ss, periodic, nd, d, fn(:, j), fxs(:, j), &
-                             nc(:, j), s2(:, j), passes(:, j), .false., wdum, fdum, cdum)
+            call build_tables(m, ginf, gk(perm), tau(perm), eta_p, v(j), dx, n, zs(1:n), ss(1:n), tb)
+            do i = 1, nd
+                call solve_lane(tb, n, zs, ss, s2c, zsort, csort, periodic, d(i), tot, passes(i, j), .false., &
+                                wdum, fdum, cdum)
+                fn(i, j) = 4.0_dp * dx * tot(1)
+                fxs(i, j) = 4.0_dp * dx * tot(2)
+                nc(i, j) = tot(3)
+                s2(i, j) = tot(4)
+            end do
         end do
         if (any(passes < 0)) status = 3
-        fn = 4.0_dp * dx * fn
-        fxs = 4.0_dp * dx * fxs
     end subroutine prony_steady_grid
 
     !> One steady state (d, v) with the state of every site, indexed by
@@ -1053,8 +797,8 @@ contains
         real(dp), intent(out) :: w(n), f(n)
         integer, intent(out) :: contact(n), passes, status
         type(speed_tables) :: tb
-        real(dp) :: zs(n), ss(n), slope(n), ws(n), fs(n), tot(4)
-        integer :: order(n), cs(n), np(1)
+        real(dp) :: zs(n + CHUNK), ss(n + CHUNK), s2c(0:n), zsort(n), csort(0:n), ws(n), fs(n), tot(4)
+        integer :: order(n), perm(m), cs(n)
 
         w = 0.0_dp
         f = 0.0_dp
@@ -1064,16 +808,13 @@ contains
         if (status /= 0) return
         if (ieee_support_underflow_control(dx)) &
             call ieee_set_underflow_mode(gradual=.false.)
-        call visiting_order(n, z0, dx, periodic, order, slope)
-        zs = z0(order)
-        ss = slope(order)
-        call build_tables(m, ginf, gk, tau, eta_p, v, dx, n, tb)
+        call ordered_profile(n, z0, dx, periodic, order, zs, ss, s2c, zsort, csort)
+        call arm_order(m, tau, perm)
+        call build_tables(m, ginf, gk(perm), tau(perm), eta_p, v, dx, n, zs(1:n), ss(1:n), tb)
         ws = 0.0_dp
         fs = 0.0_dp
         cs = 0
-        call solve_speed(tb, n, zs, ss, periodic, 1, [d], tot(1:1), tot(2:2), tot(3:3), &
-                         tot(4:4), np, .true., ws, fs, cs)
-        passes = np(1)
+        call solve_lane(tb, n, zs, ss, s2c, zsort, csort, periodic, d, tot, passes, .true., ws, fs, cs)
         if (passes < 0) status = 3
         w(order) = ws
         f(order) = 4.0_dp * dx * fs
@@ -1096,10 +837,11 @@ contains
     end subroutine prony_free_step
 
     !> One periodic pass of one lane from the state x0 (w, u): its residual
-    !> r = x_N - x_0 and P - I for its contact set (the computation behind
-    !> pyfric._kernels.prony_pass_map, for tests: for fixed runs the pass
-    !> is affine, so finite differences of r must equal P - I).  runs(1)
-    !> is the number of runs, runs(2:) their lengths (+ contact, - free).
+    !> r = x_N - x_0 and P - I for its contact set, every column (the
+    !> computation behind pyfric._kernels.prony_pass_map, for tests: for
+    !> fixed runs the pass is affine, so finite differences of r must
+    !> equal P - I).  runs(1) is the number of runs, runs(2:) their lengths
+    !> (+ contact, - free).  State components in the caller's arm order.
     subroutine prony_pass(n, z0, dx, d, v, m, ginf, gk, tau, eta_p, x0, r, y, runs, &
                           status)
         integer, intent(in) :: n, m
@@ -1107,20 +849,31 @@ contains
         real(dp), intent(out) :: r(0:m), y(0:m, 0:m)
         integer, intent(out) :: runs(n + 1), status
         type(speed_tables) :: tb
-        real(dp) :: zs(n), ss(n), slope(n), tot(4), wdum(1), fdum(1)
-        integer :: order(n), np(1), cdum(1)
+        real(dp) :: zs(n + CHUNK), ss(n + CHUNK), s2c(0:n), zsort(n), csort(0:n), tot(4), wdum(1), fdum(1), mg, mf
+        real(dp) :: x(0:m), rs(0:m), ys(0:8 * ((m + 8) / 8) - 1, 0:m), gtot(2, 0:m)
+        integer :: order(n), perm(m), sidx(0:m), cols(m + 1), cdum(1), clip(MAX_CLIP)
+        integer :: nrun, nclip, ns, ncrit, csite(MAX_CRIT), ckind(MAX_CRIT)
+        real(dp) :: cmarg(MAX_CRIT)
 
         r = 0.0_dp
         y = 0.0_dp
         runs = 0
         status = check_args(n, 1, m, dx, ginf, gk, tau, eta_p, .true., 1, [v])
         if (status /= 0) return
-        call visiting_order(n, z0, dx, .true., order, slope)
-        zs = z0(order)
-        ss = slope(order)
-        call build_tables(m, ginf, gk, tau, eta_p, v, dx, n, tb)
-        call solve_speed(tb, n, zs, ss, .true., 1, [d], tot(1:1), tot(2:2), tot(3:3), &
-                         tot(4:4), np, .false., wdum, fdum, cdum, x0, r, y, runs)
+        call ordered_profile(n, z0, dx, .true., order, zs, ss, s2c, zsort, csort)
+        call arm_order(m, tau, perm)
+        call build_tables(m, ginf, gk(perm), tau(perm), eta_p, v, dx, n, zs(1:n), ss(1:n), tb)
+        ! state index of the tables -> caller's index
+        sidx(0) = 0
+        sidx(1:m) = perm
+        x = x0(sidx)
+        call lane_pass(tb, n, zs, ss, s2c, d, 0.0_dp, x, rs, tot, nrun, runs(2:), mg, mf, &
+                       nclip, clip, ncrit, csite, ckind, cmarg, .false., wdum, fdum, cdum)
+        runs(1) = nrun
+        call pass_derivatives(tb, ss, nrun, runs(2:nrun + 1), max(nclip, 0), clip, .true., &
+                              ns, cols, ys, gtot)
+        r(sidx) = rs
+        y(sidx, sidx) = ys(0:m, :)
     end subroutine prony_pass
 
 end module pyfric_prony

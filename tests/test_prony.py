@@ -179,17 +179,25 @@ def test_arms_much_slower_than_a_pass(rough):
 def test_newton_step_is_exact_for_a_fixed_contact_set(rough):
     """Full contact cannot change its contact set, and for a fixed set one
     pass is affine in its starting state, so the Newton step of the first
-    pass is exact: the second pass must verify it (passes == 2).  A wrong
-    P - I (the pass map's Jacobian) would still converge, but later."""
+    pass is exact; the pass's margins prove the set unchanged, so one pass
+    suffices (passes == 1) and the totals at the fixed point come from
+    their derivatives.  steady_profile always ends with a pass from the
+    fixed point: its sums must agree.  A wrong P - I or a wrong derivative
+    of the totals would make them differ."""
     from pyfric._kernels import prony_grid
+    slope = (np.roll(rough, -1) - rough) / DX
+    v = np.array([1e-4, 1e-2, 1.0])
     for eta in (0.0, 40.0):
         mat = PronyMaterial(2e6, [4e6, 1e6, 5e5], [1e-6, 1e-4, 1e-2], viscosity=eta)
         args = prony_contact._check(mat, None, True)
         fn, fxs, nc, s2, passes, status = prony_grid(
-            z0=rough, dx=DX, periodic=1, d=np.array([50 * H]),
-            v=np.array([1e-4, 1e-2, 1.0]), **args)
+            z0=rough, dx=DX, periodic=1, d=np.array([50 * H]), v=v, **args)
         assert status == 0 and np.all(nc == rough.size)
-        np.testing.assert_array_equal(passes, 2)
+        np.testing.assert_array_equal(passes, 1)
+        for j, vj in enumerate(v):
+            p = contact.steady_profile(rough, DX, 50 * H, vj, mat)
+            assert fn[0, j] == pytest.approx(p.force.sum(), rel=1e-12)
+            assert abs(fxs[0, j] - np.sum(p.force * slope)) < 1e-12 * fn[0, j]
 
 
 @pytest.mark.parametrize("eta_steps", [0.0, 3.0])

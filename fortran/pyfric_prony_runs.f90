@@ -1,0 +1,655 @@
+!> One pass of one lane (one (d, v) case) of the Prony chain, and the
+!> tables of one speed it runs on (docs/model.md section 8; the model and
+!> the fixed point are described in pyfric_prony.f90).
+!>
+!> A pass alternates contact runs and free runs; both are scanned in
+!> chunks of CHUNK consecutive sites, vectorised over the sites of the
+!> chunk, one lane at a time.
+!>
+!> Contact runs.  Inside a run w = g at every site, so the arms' strains
+!> v_k = u_k - w obey, from one contact site to the next,
+!>   v_k,i = e_k v_k,i-1 - p_k (g_i - g_i-1),   p_k = 1 - q_k = (1 - e_k)/x_k,
+!> a first-order filter whose input g_i - g_i-1 = z_i-1 - z_i does not
+!> depend on the indentation.  Its zero-state response to the profile,
+!> Z_k,i (Z_k,1 = 0), is a table of the speed shared by every indentation,
+!> and from the run's first site s (stepped explicitly, since the
+!> compression before it is the free one)
+!>   v_k,i = e_k**(i-s) c_k + Z_k,i,   c_k = v_k,s - Z_k,s.
+!> The force and the next site's free compression are then
+!>   f_i    = G_inf g_i + eta_p (g_i - g_i-1)/dt - FZ_i - sum_k (G_k c_k) e_k**j,
+!>   wf_i+1 = c1 g_i + WZ_i + sum_k (w1_k c_k) e_k**j,     j = i - s,
+!> FZ = sum_k G_k Z_k and WZ = sum_k w1_k Z_k per site: two products of the
+!> table e_k**j (te) with the run's constants, vectorised over the chunk,
+!> in which arms with e_k**j < 2**-64 are left out (an arm that forgets
+!> within a few steps costs only those steps).  The run ends before the
+!> first site whose interference does not exceed its free compression.
+!> Its increments of u (the residual of the pass, for the Newton step)
+!> are summed in closed form, term by term of the same sign structure as
+!> the steps' own increments, so a slow arm keeps its relative accuracy:
+!>   sum_{i=s+1..t} (u_k,i - u_k,i-1) = (e_k**(t-s) - 1) c_k
+!>       + (e_k - 1) (CZ_k,t-1 - CZ_k,s-1) + q_k (g_t - g_s),
+!> CZ the prefix sums of Z.
+!>
+!> Free runs are never stepped site by site: entering one in the state
+!> x_e, the free compression j steps later is the w row of E**j applied
+!> to x_e (the table wt), so the search for the next contact is a short
+!> matrix-vector product over the chunk's sites; the state is then
+!> materialised once with the binary powers E**(2**i) - I.
+!>
+!> Sums over sites (totals) are accumulated elementwise into CHUNK-wide
+!> vectors and added up once per pass in a fixed order, never as
+!> vectorised reductions, whose grouping could depend on the alignment
+!> of the arrays: the same case gives the same bits alone or in any grid.
+module pyfric_prony_runs
+    use pyfric_kinds, only: dp
+    use pyfric_prony_free, only: expm1, ramp_weight, free_increment
+    implicit none
+    private
+
+    public :: NTAB, CHUNK, MAX_ARMS, MAX_CLIP, MAX_CRIT, CRIT_TEST, CRIT_FORCE, speed_tables, build_tables, lane_pass
+    public :: NEGLIGIBLE, epow_n, em1pow_n, arm_sum, free_advance
+
+    ! Steps covered by one table (e_k**j, the w row of E**j): a longer
+    ! contact run re-anchors its constants every NTAB sites, a longer free
+    ! run is materialised every NTAB sites and searched on.
+    integer, parameter :: NTAB = 256
+    ! Sites per chunk of a run's scan (four AVX-512 registers).
+    integer, parameter :: CHUNK = 32
+    ! Clipped contact sites (f = 0) a pass lists for the derivatives of
+    ! its totals; a pass with more gives up that shortcut (they are rare:
+    ! measured 123 of 617284 contact sites on the benchmark grid).
+    integer, parameter :: MAX_CLIP = 64
+    ! Sites of small margin a pass lists (kind CRIT_TEST: the contact
+    ! test's |g - wf|; CRIT_FORCE: a contact site's |f| before the clip),
+    ! for the exact check of a Newton step (pyfric_prony.f90); a pass with
+    ! more lists none (measured: 12 per pass below 1e-3 g_max).
+    integer, parameter :: MAX_CRIT = 64
+    integer, parameter :: CRIT_TEST = 1, CRIT_FORCE = 2
+    ! Most arms a material may have (pyfric.prony_contact.MAX_ARMS).
+    integer, parameter :: MAX_ARMS = 128
+    ! An arm whose factor e_k**j is below this leaves a contact run's
+    ! sums: its term is below 2**-64 of G_k times the run's constant.
+    real(dp), parameter :: NEGLIGIBLE = 2.0_dp**(-64)
+    integer :: iota_i
+    ! Positions within a chunk.
+    integer, parameter :: IOTA(CHUNK) = [(iota_i, iota_i = 1, CHUNK)]
+
+    !> Everything a pass (and its derivatives) needs that depends on the
+    !> material, the speed and the profile only.  State index 0 is w, 1..m the arms, which are in
+    !> decreasing rate dt/tau_k (the drivers sort them), so that the arms
+    !> still alive j steps into a contact run are kfirst(j)..m.
+    type :: speed_tables
+        integer :: m = 0                      ! arms
+        integer :: n = 0                      ! sites
+        integer :: nb = 1                     ! binary powers of E
+        integer :: ms = 8                     ! m + 1 rounded up to a multiple of 8
+        real(dp) :: ginf = 0.0_dp             ! G_inf (Pa)
+        real(dp) :: eta_dt = 0.0_dp           ! eta_p/dt (Pa)
+        real(dp) :: w1w = 0.0_dp              ! w part of the w row of E
+        real(dp) :: c1 = 0.0_dp               ! w1w + sum(w1)
+        real(dp) :: kf = 0.0_dp               ! bound of |df|/|dx| in a contact step (Pa)
+        real(dp) :: rho = 0.0_dp              ! w row sum of E**NTAB (the free plateau)
+        real(dp), allocatable :: gk(:)        ! G_k (m)
+        real(dp), allocatable :: rate(:)      ! dt/tau_k (m)
+        real(dp), allocatable :: em1(:), q(:), a(:), p(:)   ! contact factors (m)
+        real(dp), allocatable :: w1(:)        ! arms' part of the w row of E (m)
+        real(dp), allocatable :: epow(:, :)   ! e_k**j, (m, 0:NTAB)
+        real(dp), allocatable :: em1pow(:, :) ! e_k**j - 1, (m, 0:NTAB)
+        real(dp), allocatable :: te(:, :)     ! e_k**j, (0:NTAB + CHUNK, m)
+        integer, allocatable :: kfirst(:)     ! first arm with e_k**j >= NEGLIGIBLE, (0:NTAB)
+        real(dp), allocatable :: xp(:, :, :)  ! E**(2**i) - I, (0:m, 0:m, 0:nb-1)
+        real(dp), allocatable :: xq(:, :, :)  ! the same with rows padded by 0, (0:ms-1, 0:m, 0:nb-1)
+        real(dp), allocatable :: wt(:, :)     ! w row of E**j, (NTAB + CHUNK, 0:m), 0 beyond NTAB
+        real(dp), allocatable :: zk(:, :)     ! Z, (m, n)
+        real(dp), allocatable :: cz(:, :)     ! prefix sums of Z, (m, 0:n)
+        real(dp), allocatable :: rk(:, :)     ! slopes filtered backwards, (m, n + 1)
+        real(dp), allocatable :: fz(:), wz(:) ! FZ, WZ (n + CHUNK, zero beyond n)
+    end type speed_tables
+
+contains
+
+    !> sum_k a_k b_k in a fixed order (eight partial sums, then a fixed
+    !> tree): vectorised, and the same bits wherever the arrays lie.
+    pure real(dp) function arm_sum(m, a, b) result(total)
+        integer, intent(in) :: m
+        real(dp), intent(in) :: a(m), b(m)
+        real(dp) :: acc(8)
+        integer :: k0, k
+
+        acc = 0.0_dp
+        k0 = 1
+        do while (k0 + 7 <= m)
+            acc = acc + a(k0:k0 + 7) * b(k0:k0 + 7)
+            k0 = k0 + 8
+        end do
+        do k = k0, m
+            acc(k - k0 + 1) = acc(k - k0 + 1) + a(k) * b(k)
+        end do
+        total = ((acc(1) + acc(5)) + (acc(3) + acc(7))) + ((acc(2) + acc(6)) + (acc(4) + acc(8)))
+    end function arm_sum
+
+    !> e_k**len for any len >= 0 (the table up to NTAB).
+    pure real(dp) function epow_n(tb, k, len) result(e)
+        type(speed_tables), intent(in) :: tb
+        integer, intent(in) :: k, len
+
+        if (len <= NTAB) then
+            e = tb%epow(k, len)
+        else
+            e = exp(-real(len, dp) * tb%rate(k))
+        end if
+    end function epow_n
+
+    !> e_k**len - 1 for any len >= 0, accurate relative to itself.
+    pure real(dp) function em1pow_n(tb, k, len) result(e)
+        type(speed_tables), intent(in) :: tb
+        integer, intent(in) :: k, len
+
+        if (len <= NTAB) then
+            e = tb%em1pow(k, len)
+        else
+            e = expm1(-real(len, dp) * tb%rate(k))
+        end if
+    end function em1pow_n
+
+    !> The tables of one speed v > 0 (v = 0: the elastic limit, every arm
+    !> and the dashpot relaxed within the step) on the profile zs (n sites
+    !> in visiting order).  Arms in decreasing rate (equivalently,
+    !> increasing tau_k), distinct.
+    pure subroutine build_tables(m, ginf, gk, tau, eta_p, v, dx, n, zs, ss, tb)
+        integer, intent(in) :: m, n
+        real(dp), intent(in) :: ginf, gk(m), tau(m), eta_p, v, dx, zs(n), ss(n)
+        type(speed_tables), intent(inout) :: tb
+        integer, parameter :: ZBLOCK = 64
+        real(dp) :: dt, z(m), c(m), cs(m), zb(ZBLOCK, m)
+        integer :: i, j, k, i0, nbk
+
+        tb%m = m
+        tb%n = n
+        tb%ms = 8 * ((m + 8) / 8)
+        tb%ginf = ginf
+        tb%nb = 1
+        do while (2**tb%nb <= n .and. tb%nb < 30)
+            tb%nb = tb%nb + 1
+        end do
+        ! The arrays of the previous speed are reused when their sizes fit
+        ! (the large ones are m x n: fresh pages for every speed cost more
+        ! than filling them).
+        if (allocated(tb%zk)) then
+            if (size(tb%zk, 1) /= m .or. size(tb%zk, 2) /= n .or. size(tb%xp, 3) /= tb%nb) &
+                call release_tables(tb)
+        end if
+        if (.not. allocated(tb%zk)) then
+            allocate(tb%gk(m), tb%rate(m), tb%em1(m), tb%q(m), tb%a(m), tb%p(m), tb%w1(m))
+            allocate(tb%epow(m, 0:NTAB), tb%em1pow(m, 0:NTAB), tb%te(0:NTAB + CHUNK, m))
+            allocate(tb%kfirst(0:NTAB), tb%xp(0:m, 0:m, 0:tb%nb - 1), tb%wt(NTAB + CHUNK, 0:m))
+            allocate(tb%xq(0:tb%ms - 1, 0:m, 0:tb%nb - 1))
+            allocate(tb%zk(m, n), tb%cz(m, 0:n), tb%fz(n + CHUNK), tb%wz(n + CHUNK))
+            allocate(tb%rk(m, n + 1))
+        end if
+        tb%gk = gk
+        if (v > 0.0_dp) then
+            dt = dx / v
+            tb%rate = dt / tau
+            tb%em1 = expm1(-tb%rate)
+            tb%q = ramp_weight(tb%rate)
+            ! p = 1 - q = (1 - e)/x, in the form exact for fast arms too.
+            tb%p = -tb%em1 / tb%rate
+            tb%eta_dt = eta_p / dt
+            call free_increment(m, ginf, gk, tb%rate, eta_p, dt, tb%xp(:, :, 0))
+        else
+            ! dt = infinity: arms follow w exactly (u = g in contact), the
+            ! free state relaxes to 0, the dashpot carries nothing.
+            tb%rate = huge(1.0_dp)
+            tb%em1 = -1.0_dp
+            tb%q = 1.0_dp
+            tb%p = 0.0_dp
+            tb%eta_dt = 0.0_dp
+            tb%xp(:, :, 0) = 0.0_dp
+            do k = 0, m
+                tb%xp(k, k, 0) = -1.0_dp
+            end do
+        end if
+        ! a = 1 - e - q >= 0 with e - 1 = em1 kept accurate.
+        tb%a = max(-tb%em1 - tb%q, 0.0_dp)
+        ! e**j and e**j - 1 by recurrence: e**j - 1 = (e**(j-1) - 1) +
+        ! e**(j-1) (e - 1) adds terms of one sign, so it keeps full
+        ! relative accuracy for slow arms.
+        tb%epow(:, 0) = 1.0_dp
+        tb%em1pow(:, 0) = 0.0_dp
+        do j = 1, NTAB
+            tb%em1pow(:, j) = tb%em1pow(:, j - 1) + tb%epow(:, j - 1) * tb%em1
+            tb%epow(:, j) = tb%epow(:, j - 1) * (1.0_dp + tb%em1)
+        end do
+        tb%te(0:NTAB, :) = transpose(tb%epow)
+        do j = NTAB + 1, NTAB + CHUNK
+            tb%te(j, :) = tb%te(j - 1, :) * (1.0_dp + tb%em1)
+        end do
+        do j = 0, NTAB
+            k = 1
+            do while (k <= m)
+                if (tb%te(j, k) >= NEGLIGIBLE) exit
+                k = k + 1
+            end do
+            tb%kfirst(j) = k
+        end do
+        ! E**(2p) - I = 2 (E**p - I) + (E**p - I)**2: row by row relative
+        ! accuracy is kept (each row is scaled by its own first factor).
+        do i = 1, tb%nb - 1
+            tb%xp(:, :, i) = 2.0_dp * tb%xp(:, :, i - 1) &
+                + matmul(tb%xp(:, :, i - 1), tb%xp(:, :, i - 1))
+        end do
+        tb%xq = 0.0_dp
+        tb%xq(0:m, :, :) = tb%xp
+        ! w row of E**j, j = 1..NTAB: (E**(j+1))_w = (E**j)_w (I + X1).
+        tb%wt(1, :) = tb%xp(0, :, 0)
+        tb%wt(1, 0) = tb%wt(1, 0) + 1.0_dp
+        do j = 1, NTAB - 1
+            tb%wt(j + 1, :) = tb%wt(j, :) + matmul(tb%wt(j, :), tb%xp(:, :, 0))
+        end do
+        tb%rho = sum(tb%wt(NTAB, :))
+        tb%wt(NTAB + 1:, :) = 0.0_dp
+        tb%w1w = tb%wt(1, 0)
+        tb%w1 = tb%wt(1, 1:m)
+        tb%c1 = tb%w1w + sum(tb%w1)
+        ! df = -eta_p/dt dw_old - sum_k G_k dv_k with |dv_k| <= (e_k + |p_k -
+        ! e_k|) |dx| (pyfric_prony.f90, solve_lane)
+        tb%kf = tb%eta_dt + sum(tb%gk * ((1.0_dp + tb%em1) + abs(tb%p - (1.0_dp + tb%em1))))
+        ! The arms' zero-state response to the profile, its prefix sums and
+        ! its force and free-compression sums (the module comment).
+        ! In blocks of ZBLOCK sites: the recursion vectorised over the arms,
+        ! then FZ and WZ vectorised over the block's sites (arms in order).
+        c = 1.0_dp + tb%em1
+        z = 0.0_dp
+        cs = 0.0_dp
+        tb%cz(:, 0) = 0.0_dp
+        do i0 = 1, n, ZBLOCK
+            nbk = min(ZBLOCK, n - i0 + 1)
+            do i = i0, i0 + nbk - 1
+                if (i > 1) z = c * z - tb%p * (zs(i - 1) - zs(i))
+                cs = cs + z
+                tb%zk(:, i) = z
+                tb%cz(:, i) = cs
+                zb(i - i0 + 1, :) = z
+            end do
+            tb%fz(i0:i0 + nbk - 1) = 0.0_dp
+            tb%wz(i0:i0 + nbk - 1) = 0.0_dp
+            do k = 1, m
+                tb%fz(i0:i0 + nbk - 1) = tb%fz(i0:i0 + nbk - 1) + tb%gk(k) * zb(1:nbk, k)
+                tb%wz(i0:i0 + nbk - 1) = tb%wz(i0:i0 + nbk - 1) + tb%w1(k) * zb(1:nbk, k)
+            end do
+        end do
+        tb%fz(n + 1:) = 0.0_dp
+        tb%wz(n + 1:) = 0.0_dp
+        ! R_k,i = sum_{i' >= i} e_k**(i'-i) slope_i': the slope sums of the
+        ! totals' derivatives over a contact run (pyfric_prony.f90).
+        tb%rk(:, n + 1) = 0.0_dp
+        do i = n, 1, -1
+            tb%rk(:, i) = ss(i) + c * tb%rk(:, i + 1)
+        end do
+    end subroutine build_tables
+
+    !> Deallocate every table of tb.
+    pure subroutine release_tables(tb)
+        type(speed_tables), intent(inout) :: tb
+
+        deallocate(tb%gk, tb%rate, tb%em1, tb%q, tb%a, tb%p, tb%w1, tb%epow, tb%em1pow, &
+                   tb%te, tb%kfirst, tb%xp, tb%xq, tb%wt, tb%zk, tb%cz, tb%rk, tb%fz, tb%wz)
+    end subroutine release_tables
+
+    !> x <- E**nsteps x with E**nsteps - I applied as binary powers, the
+    !> increments added to r as well (the residual stays a sum of
+    !> increments).
+    pure subroutine free_advance(tb, nsteps, x, r)
+        type(speed_tables), intent(in) :: tb
+        integer, intent(in) :: nsteps
+        real(dp), intent(inout) :: x(0:tb%m), r(0:tb%m)
+        real(dp) :: xs(0:tb%ms - 1), dxs(0:tb%ms - 1), acs(0:tb%ms - 1)
+        integer :: i, left, c, m
+
+        m = tb%m
+        xs = 0.0_dp
+        xs(0:m) = x
+        left = nsteps
+        i = 0
+        do while (left > 0)
+            if (btest(left, 0)) then
+                ! Rows vectorised (padded to full vectors), two sums.
+                dxs = tb%xq(:, 0, i) * xs(0)
+                acs = 0.0_dp
+                do c = 1, m - 1, 2
+                    dxs = dxs + tb%xq(:, c, i) * xs(c)
+                    acs = acs + tb%xq(:, c + 1, i) * xs(c + 1)
+                end do
+                if (mod(m, 2) == 1) dxs = dxs + tb%xq(:, m, i) * xs(m)
+                dxs = dxs + acs
+                xs = xs + dxs
+                r = r + dxs(0:m)
+            end if
+            left = left / 2
+            i = i + 1
+        end do
+        x = xs(0:m)
+    end subroutine free_advance
+
+    !> Append a run (len > 0 contact sites, < 0 free sites) to runs,
+    !> merging it with the previous run of the same kind.
+    pure subroutine add_run(nrun, runs, len)
+        integer, intent(inout) :: nrun, runs(:)
+        integer, intent(in) :: len
+
+        if (len == 0) return
+        if (nrun > 0) then
+            if ((runs(nrun) > 0) .eqv. (len > 0)) then
+                runs(nrun) = runs(nrun) + len
+                return
+            end if
+        end if
+        nrun = nrun + 1
+        runs(nrun) = len
+    end subroutine add_run
+
+    !> One pass of one lane at indentation d over the profile zs (slopes
+    !> ss, both in visiting order, n sites followed by CHUNK sites of
+    !> padding; s2c the prefix sums of ss**2), starting from the state x = (w, u) after the last site.
+    !> Returns the state at the end in x, the residual r = x_end - x_start
+    !> as a sum of increments, the totals tot = (sum f, sum f*slope,
+    !> contact sites, sum slope**2 over them) with f per 4 dx (Pa m), the
+    !> runs (len > 0 contact, < 0 free), the smallest distance of any
+    !> site's interference from its free compression (mg, m) and of any
+    !> contact site's unclipped force from 0 (mf, Pa m), which bound how
+    !> far the start state can move before the contact set or a clip
+    !> changes, and the contact sites whose force was clipped to 0
+    !> (clip(1:nclip), nclip = -1 when more than MAX_CLIP), and in site
+    !> order the margins below tau (test) or kf tau (force): site, kind and
+    !> margin (ncrit = -1 when more than MAX_CRIT).  With record: w, f and
+    !> the contact flag of every site.
+    subroutine lane_pass(tb, n, zs, ss, s2c, d, tau, x, r, tot, nrun, runs, mg, mf, nclip, &
+                         clip, ncrit, csite, ckind, cmarg, record, wrec, frec, crec)
+        type(speed_tables), intent(in) :: tb
+        integer, intent(in) :: n
+        real(dp), intent(in) :: zs(:), ss(:), s2c(0:), d, tau
+        real(dp), intent(inout) :: x(0:tb%m)
+        real(dp), intent(out) :: r(0:tb%m), tot(4), mg, mf
+        integer, intent(out) :: nrun, runs(:), nclip, clip(MAX_CLIP)
+        integer, intent(out) :: ncrit, csite(MAX_CRIT), ckind(MAX_CRIT)
+        real(dp), intent(out) :: cmarg(MAX_CRIT)
+        logical, intent(in) :: record
+        real(dp), intent(inout) :: wrec(:), frec(:)
+        integer, intent(inout) :: crec(:)
+        ! CHUNK-wide accumulators of the totals and margins.
+        real(dp) :: accf(CHUNK), accfx(CHUNK), minmg(CHUNK), minmf(CHUNK)
+        real(dp) :: wf, s2, tauf
+        integer :: s, m, ncount
+        logical :: touching
+
+        m = tb%m
+        r = 0.0_dp
+        nrun = 0
+        nclip = 0
+        ncrit = 0
+        tauf = tb%kf * tau
+        accf = 0.0_dp
+        accfx = 0.0_dp
+        s2 = 0.0_dp
+        minmg = huge(1.0_dp)
+        minmf = huge(1.0_dp)
+        ncount = 0
+        if (record) then
+            frec = 0.0_dp
+            crec = 0
+        end if
+        s = 1
+        wf = tb%w1w * x(0) + arm_sum(m, tb%w1, x(1:m))
+        touching = d - zs(1) > wf
+        minmg(1) = abs(d - zs(1) - wf)
+        call add_crit(1, CRIT_TEST, abs(d - zs(1) - wf))
+        do while (s <= n)
+            if (touching) then
+                call contact_run()
+                touching = .false.
+            else
+                call free_run()
+                touching = .true.
+            end if
+        end do
+        tot(1) = fixed_sum(accf)
+        tot(2) = fixed_sum(accfx)
+        tot(3) = real(ncount, dp)
+        tot(4) = s2
+        mg = minval(minmg)
+        mf = minval(minmf)
+
+    contains
+
+        !> The contact run starting at site s (known to be in contact): its
+        !> first step explicitly, then chunks; leaves s at the site after
+        !> the run and x in the state at its last site.
+        subroutine contact_run()
+            real(dp) :: vk(m), c(m), c0(m), cw(m), cg(m)
+            real(dp) :: wacc(CHUNK), facc(CHUNK), marg(CHUNK), fv(CHUNK)
+            real(dp) :: g, gw, f, fval, gs, gt, gi, gp
+            integer :: pos(CHUNK), a, j0, jt, nj, nt, jj, k, t, len, lim
+
+            ! First step: w linear from the compression before s to g.
+            g = d - zs(s)
+            gs = g
+            gw = g - x(0)
+            vk = x(1:m) - x(0)
+            c = tb%em1 * vk + tb%q * gw          ! u increments of the step
+            r(1:m) = r(1:m) + c
+            r(0) = r(0) + gw
+            vk = vk + (c - gw)
+            fval = tb%ginf * g + tb%eta_dt * gw - arm_sum(m, tb%gk, vk)
+            f = max(fval, 0.0_dp)
+            accf(1) = accf(1) + f
+            accfx(1) = accfx(1) + f * ss(s)
+            ncount = ncount + 1
+            minmf(1) = min(minmf(1), abs(fval))
+            call add_crit(s, CRIT_FORCE, abs(fval))
+            if (.not. fval > 0.0_dp) call add_clip(s)
+            if (record) then
+                wrec(s) = g
+                frec(s) = f
+                crec(s) = 1
+            end if
+            c0 = vk - tb%zk(:, s)
+            c = c0
+            a = s
+            jt = 0
+            ! Sites a + j, j = jt + 1, ...: chunks while the contact lasts.
+            do
+                j0 = jt + 1
+                if (a + j0 > n) exit
+                if (j0 > NTAB) then
+                    c = c * tb%te(NTAB, :)
+                    a = a + NTAB
+                    jt = jt - NTAB
+                    j0 = j0 - NTAB
+                end if
+                nj = min(CHUNK, n - (a + j0) + 1, NTAB + 1 - j0)
+                cw = tb%w1 * c
+                cg = tb%gk * c
+                ! (accumulators from zero, FZ and WZ added after: a copy
+                ! into them first costs a store-forwarding stall)
+                wacc = 0.0_dp
+                facc = 0.0_dp
+                do k = tb%kfirst(j0 - 1), m
+                    wacc = wacc + tb%te(j0 - 1:j0 + CHUNK - 2, k) * cw(k)
+                    facc = facc + tb%te(j0:j0 + CHUNK - 1, k) * cg(k)
+                end do
+                ! Per site: the margin of the contact test and the force;
+                ! the run's sites in this chunk are those before the first
+                ! site out of contact (an integer minimum: vectorised, exact).
+                do jj = 1, CHUNK
+                    gi = d - zs(a + j0 + jj - 1)
+                    gp = d - zs(a + j0 + jj - 2)
+                    marg(jj) = gi - (tb%c1 * gp + (tb%wz(a + j0 + jj - 2) + wacc(jj)))
+                    fv(jj) = tb%ginf * gi + tb%eta_dt * (gi - gp) - (tb%fz(a + j0 + jj - 1) + facc(jj))
+                    pos(jj) = merge(jj, CHUNK + 1, .not. marg(jj) > 0.0_dp)
+                end do
+                nt = min(nj, minval(pos) - 1)
+                ! Totals and margins of the sites tested (the run's and the
+                ! free one after it), and the run's clipped sites.
+                lim = min(nt + 1, nj)
+                do jj = 1, CHUNK
+                    f = merge(max(fv(jj), 0.0_dp), 0.0_dp, jj <= nt)
+                    accf(jj) = accf(jj) + f
+                    accfx(jj) = accfx(jj) + f * ss(a + j0 + jj - 1)
+                    minmg(jj) = min(minmg(jj), merge(abs(marg(jj)), huge(1.0_dp), jj <= lim))
+                    minmf(jj) = min(minmf(jj), merge(abs(fv(jj)), huge(1.0_dp), jj <= nt))
+                    pos(jj) = merge(1, 0, jj <= nt .and. .not. fv(jj) > 0.0_dp)
+                end do
+                if (sum(pos) > 0) then
+                    do jj = 1, nt
+                        if (.not. fv(jj) > 0.0_dp) call add_clip(a + j0 + jj - 1)
+                    end do
+                end if
+                ! margins below the thresholds, in site order
+                do jj = 1, CHUNK
+                    pos(jj) = merge(1, 0, (jj <= lim .and. abs(marg(jj)) < tau) &
+                                          .or. (jj <= nt .and. abs(fv(jj)) < tauf))
+                end do
+                if (sum(pos) > 0) then
+                    do jj = 1, lim
+                        call add_crit(a + j0 + jj - 1, CRIT_TEST, abs(marg(jj)))
+                        if (jj <= nt) call add_crit(a + j0 + jj - 1, CRIT_FORCE, abs(fv(jj)))
+                    end do
+                end if
+                ncount = ncount + nt
+                if (record) then
+                    do jj = 1, nt
+                        wrec(a + j0 + jj - 1) = d - zs(a + j0 + jj - 1)
+                        frec(a + j0 + jj - 1) = max(fv(jj), 0.0_dp)
+                        crec(a + j0 + jj - 1) = 1
+                    end do
+                end if
+                jt = j0 + nt - 1
+                if (nt < nj) exit
+            end do
+            ! The state at the run's last site t, and its increments.
+            t = a + jt
+            len = t - s
+            gt = d - zs(t)
+            vk = tb%te(jt, :) * c + tb%zk(:, t)
+            if (len > 0) then
+                do k = 1, m
+                    r(k) = r(k) + (em1pow_n(tb, k, len) * c0(k) &
+                        + tb%em1(k) * (tb%cz(k, t - 1) - tb%cz(k, s - 1)) + tb%q(k) * (gt - gs))
+                end do
+                r(0) = r(0) + (gt - gs)
+            end if
+            x(0) = gt
+            x(1:m) = vk + gt
+            s2 = s2 + (s2c(t) - s2c(s - 1))
+            call add_run(nrun, runs, len + 1)
+            s = t + 1
+            if (s <= n) wf = tb%w1w * x(0) + arm_sum(m, tb%w1, x(1:m))
+        end subroutine contact_run
+
+        !> List clipped contact site i (nclip = -1 once the list is full).
+        subroutine add_clip(i)
+            integer, intent(in) :: i
+
+            if (nclip < 0) return
+            if (nclip == MAX_CLIP) then
+                nclip = -1
+                return
+            end if
+            nclip = nclip + 1
+            clip(nclip) = i
+        end subroutine add_clip
+
+        !> List margin mgn of kind at site i if below its threshold.
+        subroutine add_crit(i, kind, mgn)
+            integer, intent(in) :: i, kind
+            real(dp), intent(in) :: mgn
+
+            if (ncrit < 0) return
+            if (kind == CRIT_TEST) then
+                if (.not. mgn < tau) return
+            else
+                if (.not. mgn < tauf) return
+            end if
+            if (ncrit == MAX_CRIT) then
+                ncrit = -1
+                return
+            end if
+            ncrit = ncrit + 1
+            csite(ncrit) = i
+            ckind(ncrit) = kind
+            cmarg(ncrit) = mgn
+        end subroutine add_crit
+
+        !> The free run starting at site s (known to be free): searches the
+        !> following sites with the table wt for the next contact site,
+        !> materialises the state before it and leaves s there (or at n + 1).
+        subroutine free_run()
+            real(dp) :: wa(CHUNK), wb(CHUNK), gap(CHUNK)
+            integer :: c, j0, nj, jmax, hit, nfree, pos, jj
+
+            do
+                ! Site s is free (its free compression is wf).  The free
+                ! compression j - 1 steps later is wt(j, :).x; CHUNK of them
+                ! at a time, as two independent sums.
+                if (record) wrec(s) = wf
+                jmax = min(NTAB, n - s + 1)
+                hit = 0
+                do j0 = 2, jmax, CHUNK
+                    nj = min(CHUNK, jmax - j0 + 1)
+                    wa = tb%wt(j0:j0 + CHUNK - 1, 0) * x(0)
+                    wb = 0.0_dp
+                    do c = 1, m - 1, 2
+                        wa = wa + tb%wt(j0:j0 + CHUNK - 1, c) * x(c)
+                        wb = wb + tb%wt(j0:j0 + CHUNK - 1, c + 1) * x(c + 1)
+                    end do
+                    if (mod(m, 2) == 1) wa = wa + tb%wt(j0:j0 + CHUNK - 1, m) * x(m)
+                    wa = wa + wb
+                    gap = d - zs(s + j0 - 1:s + j0 + CHUNK - 2) - wa
+                    ! the first site in contact, if any (positions up to nj count)
+                    pos = minval(merge(IOTA, CHUNK + 1, gap > 0.0_dp .and. IOTA <= nj))
+                    minmg = min(minmg, merge(abs(gap), huge(1.0_dp), IOTA <= min(pos, nj)))
+                    if (any(abs(gap) < tau .and. IOTA <= min(pos, nj))) then
+                        do jj = 1, min(pos, nj)
+                            call add_crit(s + j0 + jj - 2, CRIT_TEST, abs(gap(jj)))
+                        end do
+                    end if
+                    if (pos <= nj) then
+                        hit = j0 - 1 + pos
+                        if (record) wrec(s + j0 - 1:s + hit - 2) = wa(1:pos - 1)
+                        exit
+                    end if
+                    if (record) wrec(s + j0 - 1:s + j0 + nj - 2) = wa(1:nj)
+                end do
+                nfree = jmax
+                if (hit > 0) nfree = hit - 1
+                call free_advance(tb, nfree, x, r)
+                call add_run(nrun, runs, -nfree)
+                s = s + nfree
+                if (hit > 0 .or. s > n) return
+                ! NTAB free steps and no contact: test site s from the new state.
+                wf = tb%w1w * x(0) + arm_sum(m, tb%w1, x(1:m))
+                minmg(1) = min(minmg(1), abs(d - zs(s) - wf))
+                call add_crit(s, CRIT_TEST, abs(d - zs(s) - wf))
+                if (d - zs(s) > wf) return
+            end do
+        end subroutine free_run
+
+    end subroutine lane_pass
+
+    !> The sum of a CHUNK-wide accumulator in a fixed order.
+    pure real(dp) function fixed_sum(acc) result(total)
+        real(dp), intent(in) :: acc(CHUNK)
+        real(dp) :: half(CHUNK / 2)
+        integer :: width
+
+        half = acc(1:CHUNK / 2) + acc(CHUNK / 2 + 1:CHUNK)
+        width = CHUNK / 2
+        do while (width > 1)
+            width = width / 2
+            half(1:width) = half(1:width) + half(width + 1:2 * width)
+        end do
+        total = half(1)
+    end function fixed_sum
+
+end module pyfric_prony_runs
