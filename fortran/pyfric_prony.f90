@@ -87,7 +87,7 @@ module pyfric_prony
                                              ieee_set_underflow_mode
     use pyfric_kinds, only: dp
     use pyfric_prony_free, only: free_increment
-    use pyfric_prony_runs, only: NTAB, CHUNK, MAX_ARMS, MAX_CLIP, MAX_CRIT, CRIT_TEST, &
+    use pyfric_prony_runs, only: NTAB, CHUNK, MAX_ARMS, MAX_STATE, MAX_CLIP, MAX_CRIT, CRIT_TEST, &
                                  NEGLIGIBLE, speed_tables, build_tables, lane_pass, epow_n, &
                                  em1pow_n, arm_sum, free_advance
     implicit none
@@ -105,7 +105,25 @@ module pyfric_prony
     ! Margins must exceed SAFETY times their change, plus ROUNDING g_max.
     real(dp), parameter :: SAFETY = 1.001_dp, ROUNDING = 1.0e-14_dp
 
+    !> Arrays of one lane's Newton iteration, allocated once per driver
+    !> call for its arm count and profile length (m, n) and reused by every
+    !> lane.
+    type :: lane_workspace
+        integer, allocatable :: runs(:), runs_y(:)            ! (n)
+        real(dp), allocatable :: y(:, :), t(:, :)             ! (0:ms-1, m+1)
+        real(dp), allocatable :: jac(:, :)                    ! (m+1, m+1)
+    end type lane_workspace
+
 contains
+
+    !> The workspace of lanes with the tables tb (n sites, m arms).
+    pure subroutine new_workspace(tb, ws)
+        type(speed_tables), intent(in) :: tb
+        type(lane_workspace), intent(out) :: ws
+
+        allocate(ws%runs(tb%n), ws%runs_y(tb%n), ws%y(0:tb%ms - 1, tb%m + 1))
+        allocate(ws%t(0:tb%ms - 1, tb%m + 1), ws%jac(tb%m + 1, tb%m + 1))
+    end subroutine new_workspace
 
     ! ------------------------------------------------------------------
     ! The pass map's Jacobian and the Newton step
@@ -136,19 +154,21 @@ contains
     !>   R_k,s+len) less the clipped sites' terms;
     !>   free run of len sites: T <- E**len T, by binary powers.
     pure subroutine pass_derivatives(tb, ss, nrun, runs, nclip, clip, full, ns, cols, y, &
-                                     gtot)
+                                     gtot, t)
         type(speed_tables), intent(in) :: tb
         real(dp), intent(in) :: ss(:)
         integer, intent(in) :: nrun, runs(nrun), nclip, clip(:)
         logical, intent(in) :: full
         integer, intent(out) :: ns, cols(tb%m + 1)
         real(dp), intent(out) :: y(0:tb%ms - 1, tb%m + 1), gtot(2, 0:tb%m)
-        real(dp) :: t(0:tb%ms - 1, tb%m + 1), ep(0:tb%ms - 1), ep1a(0:tb%ms - 1)
-        real(dp) :: e(tb%m), sk(tb%m), qk(tb%m), as(tb%m), aq(tb%m)
+        real(dp), intent(inout) :: t(0:tb%ms - 1, tb%m + 1)     ! workspace
+        real(dp) :: ep(0:MAX_STATE - 1), ep1a(0:MAX_STATE - 1)
+        real(dp) :: e(MAX_ARMS), sk(MAX_ARMS), qk(MAX_ARMS), as(MAX_ARMS), aq(MAX_ARMS)
         real(dp) :: tw, ej, bs, bq, eta_s, eta_q, g1, g2
-        integer :: ir, len, k, m, i, j, c, s, ic, jj, nkeep
+        integer :: ir, len, k, m, i, j, c, s, ic, jj, nkeep, ms
 
         m = tb%m
+        ms = tb%ms
         if (full) then
             ns = m + 1
             cols = [(k, k = 0, m)]
@@ -158,9 +178,9 @@ contains
         end if
         y = 0.0_dp
         gtot = 0.0_dp
-        ep = 0.0_dp
-        ep1a = 0.0_dp
-        e = tb%epow(:, 1)
+        ep(0:ms - 1) = 0.0_dp
+        ep1a(0:ms - 1) = 0.0_dp
+        e(1:m) = tb%epow(:, 1)
         s = 1
         ic = 1
         do ir = 1, nrun
@@ -191,16 +211,16 @@ contains
                     end if
                     ic = ic + 1
                 end do
-                as = tb%gk * sk * e
-                aq = tb%gk * qk * e
-                bs = arm_sum(m, tb%gk * sk, tb%p - e)
-                bq = arm_sum(m, tb%gk * qk, tb%p - e)
+                as(1:m) = tb%gk * sk(1:m) * e(1:m)
+                aq(1:m) = tb%gk * qk(1:m) * e(1:m)
+                bs = arm_sum(m, tb%gk * sk(1:m), tb%p - e(1:m))
+                bq = arm_sum(m, tb%gk * qk(1:m), tb%p - e(1:m))
                 do j = 1, ns
                     c = cols(j)
                     tw = y(0, j)
                     if (c == 0) tw = tw + 1.0_dp
-                    g1 = arm_sum(m, as, y(1:m, j))
-                    g2 = arm_sum(m, aq, y(1:m, j))
+                    g1 = arm_sum(m, as(1:m), y(1:m, j))
+                    g2 = arm_sum(m, aq(1:m), y(1:m, j))
                     if (c > 0) then
                         g1 = g1 + as(c)
                         g2 = g2 + aq(c)
@@ -217,7 +237,7 @@ contains
                     c = cols(j)
                     tw = y(0, j)
                     if (c == 0) tw = tw + 1.0_dp
-                    y(:, j) = ep * y(:, j) + ep1a * tw
+                    y(:, j) = ep(0:ms - 1) * y(:, j) + ep1a(0:ms - 1) * tw
                     if (c > 0) y(c, j) = y(c, j) + em1pow_n(tb, c, len)
                     if (c == 0) y(0, j) = -1.0_dp
                 end do
@@ -256,28 +276,28 @@ contains
         end do
     end subroutine pass_derivatives
 
-    !> LU factorisation with partial pivoting of a (n, n), rows first
+    !> LU factorisation with partial pivoting of a(1:n, 1:n), rows first
     !> scaled to unit maximum (the rows of P - I carry each arm's own rate,
     !> which spans as many decades as the relaxation times).  ok is false
     !> for a singular or non-finite matrix.
     pure subroutine lu_factor(n, a, rowscale, piv, ok)
         integer, intent(in) :: n
-        real(dp), intent(inout) :: a(n, n)
+        real(dp), intent(inout) :: a(:, :)
         real(dp), intent(out) :: rowscale(n)
         integer, intent(out) :: piv(n)
         logical, intent(out) :: ok
-        real(dp) :: tmp(n), big
+        real(dp) :: tmp(MAX_ARMS + 1), big
         integer :: i, k, p
 
         ok = .true.
         do i = 1, n
-            big = maxval(abs(a(i, :)))
+            big = maxval(abs(a(i, 1:n)))
             if (.not. (big > 0.0_dp .and. big <= huge(big))) then
                 ok = .false.
                 return
             end if
             rowscale(i) = 1.0_dp / big
-            a(i, :) = a(i, :) * rowscale(i)
+            a(i, 1:n) = a(i, 1:n) * rowscale(i)
         end do
         do k = 1, n
             p = k - 1 + maxloc(abs(a(k:n, k)), dim=1)
@@ -287,9 +307,9 @@ contains
                 return
             end if
             if (p /= k) then
-                tmp = a(k, :)
-                a(k, :) = a(p, :)
-                a(p, :) = tmp
+                tmp(1:n) = a(k, 1:n)
+                a(k, 1:n) = a(p, 1:n)
+                a(p, 1:n) = tmp(1:n)
             end if
             a(k + 1:n, k) = a(k + 1:n, k) / a(k, k)
             do i = k + 1, n
@@ -301,7 +321,7 @@ contains
     !> Solve with the factors of lu_factor: b overwritten by a^-1 b.
     pure subroutine lu_solve(n, a, rowscale, piv, b)
         integer, intent(in) :: n, piv(n)
-        real(dp), intent(in) :: a(n, n), rowscale(n)
+        real(dp), intent(in) :: a(:, :), rowscale(n)
         real(dp), intent(inout) :: b(n)
         real(dp) :: t
         integer :: i, k
@@ -346,28 +366,28 @@ contains
     !> of the last pass.  Not periodic: one pass of undeformed material.
     !> With record, w, f per 4 dx and the contact flag of every visited
     !> site of the last pass, which then always starts at the fixed point.
-    subroutine solve_lane(tb, n, zs, ss, s2c, zsort, csort, periodic, d, tot, passes, record, &
-                          wrec, frec, crec)
+    subroutine solve_lane(tb, ws, n, zs, ss, s2c, zmin, zsort, csort, periodic, d, tot, passes, &
+                          record, wrec, frec, crec)
         type(speed_tables), intent(in) :: tb
+        type(lane_workspace), intent(inout) :: ws
         integer, intent(in) :: n
-        real(dp), intent(in) :: zs(:), ss(:), s2c(0:), zsort(:), csort(0:), d
+        real(dp), intent(in) :: zs(:), ss(:), s2c(0:), zmin(:), zsort(:), csort(0:), d
         logical, intent(in) :: periodic, record
         real(dp), intent(out) :: tot(4)
         integer, intent(out) :: passes
         real(dp), intent(inout) :: wrec(:), frec(:)
         integer, intent(inout) :: crec(:)
-        real(dp) :: x0(0:tb%m), x(0:tb%m), r(0:tb%m), dl(0:tb%m), y(0:tb%ms - 1, tb%m + 1)
-        real(dp) :: jac(tb%m + 1, tb%m + 1), rowscale(tb%m + 1), rhs(tb%m + 1)
-        real(dp) :: gtot(2, 0:tb%m), gmax, mg, mf, step, tau, cmarg(MAX_CRIT)
-        integer :: runs(n), runs_y(n), clip(MAX_CLIP), clip_y(MAX_CLIP)
-        integer :: ncrit, csite(MAX_CRIT), ckind(MAX_CRIT)
-        integer :: nrun, nrun_y, nclip, nclip_y, cols(tb%m + 1), piv(tb%m + 1)
+        real(dp) :: x0(0:MAX_ARMS), x(0:MAX_ARMS), r(0:MAX_ARMS), dl(0:MAX_ARMS)
+        real(dp) :: rowscale(MAX_ARMS + 1), rhs(MAX_ARMS + 1), gtot(2, 0:MAX_ARMS)
+        real(dp) :: gmax, step, tau, mg, mf, cmarg(MAX_CRIT)
+        integer :: clip(MAX_CLIP), clip_y(MAX_CLIP), ncrit, csite(MAX_CRIT), ckind(MAX_CRIT)
+        integer :: nrun, nrun_y, nclip, nclip_y, cols(MAX_ARMS + 1), piv(MAX_ARMS + 1)
         integer :: ns, m, i, j
         logical :: ok
 
         m = tb%m
         gmax = d - zs(n)
-        x0 = 0.0_dp
+        x0(0:m) = 0.0_dp
         if (periodic .and. gmax > 0.0_dp) then
             x0(0) = gmax
             call guess_arms(tb, n, zs, zsort, csort, d, x0(1:m))
@@ -379,21 +399,22 @@ contains
         ns = 0
         ok = .true.
         do
-            x = x0
-            call lane_pass(tb, n, zs, ss, s2c, d, tau, x, r, tot, nrun, runs, mg, mf, nclip, &
-                           clip, ncrit, csite, ckind, cmarg, record, wrec, frec, crec)
+            x(0:m) = x0(0:m)
+            call lane_pass(tb, n, zs, ss, s2c, zmin, d, tau, x(0:m), r(0:m), tot, nrun, ws%runs, &
+                           mg, mf, nclip, clip, ncrit, csite, ckind, cmarg, record, wrec, frec, crec)
             passes = passes + 1
             if (.not. (periodic .and. gmax > 0.0_dp)) return
             if (.not. same_sets()) then
                 ! A new contact set: the pass map of this one.
-                call pass_derivatives(tb, ss, nrun, runs(1:nrun), max(nclip, 0), clip, &
-                                      runs(nrun) < 0, ns, cols, y, gtot)
+                call pass_derivatives(tb, ss, nrun, ws%runs(1:nrun), max(nclip, 0), clip, &
+                                      ws%runs(nrun) < 0, ns, cols(1:m + 1), ws%y, &
+                                      gtot(:, 0:m), ws%t)
                 do i = 1, ns
-                    jac(i, 1:ns) = y(cols(i), 1:ns)
+                    ws%jac(i, 1:ns) = ws%y(cols(i), 1:ns)
                 end do
-                if (ns > 0) call lu_factor(ns, jac(1:ns, 1:ns), rowscale(1:ns), piv(1:ns), ok)
+                if (ns > 0) call lu_factor(ns, ws%jac, rowscale(1:ns), piv(1:ns), ok)
                 nrun_y = nrun
-                runs_y(1:nrun) = runs(1:nrun)
+                ws%runs_y(1:nrun) = ws%runs(1:nrun)
                 nclip_y = nclip
                 if (nclip > 0) clip_y(1:nclip) = clip(1:nclip)
             end if
@@ -401,49 +422,49 @@ contains
             do i = 1, ns
                 rhs(i) = -r(cols(i))
             end do
-            if (ns > 0) call lu_solve(ns, jac(1:ns, 1:ns), rowscale(1:ns), piv(1:ns), rhs(1:ns))
+            if (ns > 0) call lu_solve(ns, ws%jac, rowscale(1:ns), piv(1:ns), rhs(1:ns))
             ! The components outside the system: (P - I) e_c = -e_c for the
             ! forgotten columns, so x_c moves by r_c + (live columns' row c).
-            dl = r
+            dl(0:m) = r(0:m)
             do j = 1, ns
-                dl = dl + y(0:m, j) * rhs(j)
+                dl(0:m) = dl(0:m) + ws%y(0:m, j) * rhs(j)
             end do
             do i = 1, ns
                 dl(cols(i)) = rhs(i)
             end do
-            if (runs(nrun) > 0) dl(0) = gmax - x0(0)
-            step = maxval(abs(dl))
+            if (ws%runs(nrun) > 0) dl(0) = gmax - x0(0)
+            step = maxval(abs(dl(0:m)))
             if (step <= STEADY_TOL * gmax) return
             if (.not. record .and. nclip >= 0) then
                 if (sets_kept()) then
                     ! The same affine map at x0 + dl: its fixed point.
-                    tot(1) = tot(1) + arm_sum(m + 1, gtot(1, :), dl)
-                    tot(2) = tot(2) + arm_sum(m + 1, gtot(2, :), dl)
+                    tot(1) = tot(1) + arm_sum(m + 1, gtot(1, 0:m), dl(0:m))
+                    tot(2) = tot(2) + arm_sum(m + 1, gtot(2, 0:m), dl(0:m))
                     return
                 end if
             end if
             if (passes >= MAX_PASSES) exit
-            x0 = x0 + dl
+            x0(0:m) = x0(0:m) + dl(0:m)
         end do
         passes = -passes
 
     contains
 
         !> Whether the contact set and the clipped sites stay the same at
-        !> x0 + dl: every margin twice the bound of its change, or, for a
-        !> step below the listing threshold, the listed sites' exact
-        !> changes below their margins (the others' margins exceed tau).
+        !> x0 + dl: every margin exceeds twice the bound of its change
+        !> (|dl|, kf |dl|), or the step is below the listing threshold tau
+        !> (so no unlisted margin can be crossed) and no listed margin
+        !> changes by as much as itself.
         logical function sets_kept()
             sets_kept = 2.0_dp * step < mg .and. 2.0_dp * tb%kf * step < mf
-            if (sets_kept .or. ncrit < 0) return
-            if (.not. SAFETY * step < tau) return
-            sets_kept = listed_sites_kept(tb, nrun, runs(1:nrun), ncrit, csite, ckind, cmarg, &
-                                          dl, gmax)
+            if (sets_kept .or. ncrit < 0 .or. .not. SAFETY * step < tau) return
+            sets_kept = listed_sites_kept(tb, nrun, ws%runs(1:nrun), ncrit, csite, ckind, &
+                                          cmarg, dl(0:m), gmax)
         end function sets_kept
 
         logical function same_sets()
             same_sets = nrun == nrun_y .and. nclip == nclip_y
-            if (same_sets) same_sets = all(runs(1:nrun) == runs_y(1:nrun))
+            if (same_sets) same_sets = all(ws%runs(1:nrun) == ws%runs_y(1:nrun))
             if (same_sets .and. nclip > 0) same_sets = all(clip(1:nclip) == clip_y(1:nclip))
         end function same_sets
 
@@ -465,7 +486,8 @@ contains
         type(speed_tables), intent(in) :: tb
         integer, intent(in) :: nrun, runs(nrun), ncrit, csite(:), ckind(:)
         real(dp), intent(in) :: cmarg(:), dl(0:tb%m), gmax
-        real(dp) :: dx(0:tb%m), da(0:tb%m), dum(0:tb%m), dv(tb%m), e(tb%m), ej(tb%m), change
+        real(dp) :: dx(0:MAX_ARMS), da(0:MAX_ARMS), dum(0:MAX_ARMS), dv(MAX_ARMS), e(MAX_ARMS)
+        real(dp) :: ej(MAX_ARMS), change
         integer :: ir, len, s, t, ic, i, j, k, anchor, m
 
         m = tb%m
@@ -561,8 +583,8 @@ contains
         integer, intent(in) :: n
         real(dp), intent(in) :: zs(:), zsort(:), csort(0:), d
         real(dp), intent(out) :: u(tb%m)
-        real(dp) :: rho, plateau, w0, w1, acc(tb%m), acb(tb%m)
-        integer :: lo, hi, k, j, jm
+        real(dp) :: rho, plateau, w0, w1, acc(MAX_ARMS), acb(MAX_ARMS)
+        integer :: lo, hi, k, j, jm, m
 
         rho = tb%rho
         ! smallest k with rho U_k >= g_(k+1), U_k = S_k/(n - (n-k) rho),
@@ -579,18 +601,19 @@ contains
         end do
         plateau = rho * plateau_u(lo)
         jm = min(n - 1, NTAB)
-        acc = 0.0_dp
-        acb = 0.0_dp
+        m = tb%m
+        acc(1:m) = 0.0_dp
+        acb(1:m) = 0.0_dp
         do j = 0, jm - 1
             w0 = max(d - zs(n - j), plateau)
             w1 = max(d - zs(n - j - 1), plateau)
             if (mod(j, 2) == 0) then
-                acc = acc + tb%epow(:, j) * (tb%a * w1 + tb%q * w0)
+                acc(1:m) = acc(1:m) + tb%epow(:, j) * (tb%a * w1 + tb%q * w0)
             else
-                acb = acb + tb%epow(:, j) * (tb%a * w1 + tb%q * w0)
+                acb(1:m) = acb(1:m) + tb%epow(:, j) * (tb%a * w1 + tb%q * w0)
             end if
         end do
-        u = (acc + acb) + tb%epow(:, jm) * plateau_u(lo)
+        u = (acc(1:m) + acb(1:m)) + tb%epow(:, jm) * plateau_u(lo)
 
     contains
 
@@ -720,21 +743,32 @@ contains
 
     !> The profile and its forward slopes in visiting order, padded by
     !> CHUNK sites (the last height repeated, slope 0) for the runs'
-    !> scans, and the prefix sums of the slopes' squares.
-    pure subroutine ordered_profile(n, z0, dx, periodic, order, zs, ss, s2c, zsort, csort)
+    !> scans, the prefix sums of the slopes' squares, the profile's least
+    !> height over every window of CHUNK sites, and the sorted profile
+    !> with its prefix sums.
+    pure subroutine ordered_profile(n, z0, dx, periodic, order, zs, ss, s2c, zmin, zsort, csort)
         integer, intent(in) :: n
         real(dp), intent(in) :: z0(n), dx
         logical, intent(in) :: periodic
         integer, intent(out) :: order(n)
-        real(dp), intent(out) :: zs(n + CHUNK), ss(n + CHUNK), s2c(0:n), zsort(n), csort(0:n)
+        real(dp), intent(out) :: zs(n + CHUNK), ss(n + CHUNK), s2c(0:n), zmin(n + CHUNK)
+        real(dp), intent(out) :: zsort(n), csort(0:n)
         real(dp) :: slope(n)
-        integer :: i
+        integer :: i, w
 
         call visiting_order(n, z0, dx, periodic, order, slope)
         zs(1:n) = z0(order)
         ss(1:n) = slope(order)
         zs(n + 1:) = zs(n)
         ss(n + 1:) = 0.0_dp
+        ! zmin(i) = min(zs(i:i+CHUNK-1)) by doubling windows (past the end
+        ! the padding zs(n) counts).
+        zmin = zs
+        w = 1
+        do while (w < CHUNK)
+            zmin(1:n + CHUNK - w) = min(zmin(1:n + CHUNK - w), zmin(1 + w:n + CHUNK))
+            w = 2 * w
+        end do
         s2c(0) = 0.0_dp
         csort(0) = 0.0_dp
         zsort = z0
@@ -758,7 +792,9 @@ contains
         real(dp), intent(out) :: fn(nd, nv), fxs(nd, nv), nc(nd, nv), s2(nd, nv)
         integer, intent(out) :: passes(nd, nv), status
         type(speed_tables) :: tb
+        type(lane_workspace) :: ws
         real(dp) :: zs(n + CHUNK), ss(n + CHUNK), s2c(0:n), zsort(n), csort(0:n), tot(4), wdum(1), fdum(1)
+        real(dp) :: zmin(n + CHUNK)
         integer :: order(n), perm(m), cdum(1), i, j
 
         fn = 0.0_dp
@@ -770,13 +806,14 @@ contains
         if (status /= 0) return
         if (ieee_support_underflow_control(dx)) &
             call ieee_set_underflow_mode(gradual=.false.)
-        call ordered_profile(n, z0, dx, periodic, order, zs, ss, s2c, zsort, csort)
+        call ordered_profile(n, z0, dx, periodic, order, zs, ss, s2c, zmin, zsort, csort)
         call arm_order(m, tau, perm)
         do j = 1, nv
             call build_tables(m, ginf, gk(perm), tau(perm), eta_p, v(j), dx, n, zs(1:n), ss(1:n), tb)
+            if (j == 1) call new_workspace(tb, ws)
             do i = 1, nd
-                call solve_lane(tb, n, zs, ss, s2c, zsort, csort, periodic, d(i), tot, passes(i, j), .false., &
-                                wdum, fdum, cdum)
+                call solve_lane(tb, ws, n, zs, ss, s2c, zmin, zsort, csort, periodic, d(i), tot, &
+                                passes(i, j), .false., wdum, fdum, cdum)
                 fn(i, j) = 4.0_dp * dx * tot(1)
                 fxs(i, j) = 4.0_dp * dx * tot(2)
                 nc(i, j) = tot(3)
@@ -797,7 +834,9 @@ contains
         real(dp), intent(out) :: w(n), f(n)
         integer, intent(out) :: contact(n), passes, status
         type(speed_tables) :: tb
+        type(lane_workspace) :: work
         real(dp) :: zs(n + CHUNK), ss(n + CHUNK), s2c(0:n), zsort(n), csort(0:n), ws(n), fs(n), tot(4)
+        real(dp) :: zmin(n + CHUNK)
         integer :: order(n), perm(m), cs(n)
 
         w = 0.0_dp
@@ -808,13 +847,15 @@ contains
         if (status /= 0) return
         if (ieee_support_underflow_control(dx)) &
             call ieee_set_underflow_mode(gradual=.false.)
-        call ordered_profile(n, z0, dx, periodic, order, zs, ss, s2c, zsort, csort)
+        call ordered_profile(n, z0, dx, periodic, order, zs, ss, s2c, zmin, zsort, csort)
         call arm_order(m, tau, perm)
         call build_tables(m, ginf, gk(perm), tau(perm), eta_p, v, dx, n, zs(1:n), ss(1:n), tb)
         ws = 0.0_dp
         fs = 0.0_dp
         cs = 0
-        call solve_lane(tb, n, zs, ss, s2c, zsort, csort, periodic, d, tot, passes, .true., ws, fs, cs)
+        call new_workspace(tb, work)
+        call solve_lane(tb, work, n, zs, ss, s2c, zmin, zsort, csort, periodic, d, tot, passes, .true., &
+                        ws, fs, cs)
         if (passes < 0) status = 3
         w(order) = ws
         f(order) = 4.0_dp * dx * fs
@@ -849,8 +890,10 @@ contains
         real(dp), intent(out) :: r(0:m), y(0:m, 0:m)
         integer, intent(out) :: runs(n + 1), status
         type(speed_tables) :: tb
-        real(dp) :: zs(n + CHUNK), ss(n + CHUNK), s2c(0:n), zsort(n), csort(0:n), tot(4), wdum(1), fdum(1), mg, mf
+        real(dp) :: zs(n + CHUNK), ss(n + CHUNK), s2c(0:n), zsort(n), csort(0:n), tot(4), wdum(1), fdum(1)
+        real(dp) :: zmin(n + CHUNK), mg, mf
         real(dp) :: x(0:m), rs(0:m), ys(0:8 * ((m + 8) / 8) - 1, 0:m), gtot(2, 0:m)
+        real(dp) :: ts(0:8 * ((m + 8) / 8) - 1, 0:m)
         integer :: order(n), perm(m), sidx(0:m), cols(m + 1), cdum(1), clip(MAX_CLIP)
         integer :: nrun, nclip, ns, ncrit, csite(MAX_CRIT), ckind(MAX_CRIT)
         real(dp) :: cmarg(MAX_CRIT)
@@ -860,18 +903,18 @@ contains
         runs = 0
         status = check_args(n, 1, m, dx, ginf, gk, tau, eta_p, .true., 1, [v])
         if (status /= 0) return
-        call ordered_profile(n, z0, dx, .true., order, zs, ss, s2c, zsort, csort)
+        call ordered_profile(n, z0, dx, .true., order, zs, ss, s2c, zmin, zsort, csort)
         call arm_order(m, tau, perm)
         call build_tables(m, ginf, gk(perm), tau(perm), eta_p, v, dx, n, zs(1:n), ss(1:n), tb)
         ! state index of the tables -> caller's index
         sidx(0) = 0
         sidx(1:m) = perm
         x = x0(sidx)
-        call lane_pass(tb, n, zs, ss, s2c, d, 0.0_dp, x, rs, tot, nrun, runs(2:), mg, mf, &
+        call lane_pass(tb, n, zs, ss, s2c, zmin, d, 0.0_dp, x, rs, tot, nrun, runs(2:), mg, mf, &
                        nclip, clip, ncrit, csite, ckind, cmarg, .false., wdum, fdum, cdum)
         runs(1) = nrun
         call pass_derivatives(tb, ss, nrun, runs(2:nrun + 1), max(nclip, 0), clip, .true., &
-                              ns, cols, ys, gtot)
+                              ns, cols, ys, gtot, ts)
         r(sidx) = rs
         y(sidx, sidx) = ys(0:m, :)
     end subroutine prony_pass

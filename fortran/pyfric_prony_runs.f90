@@ -46,7 +46,7 @@ module pyfric_prony_runs
     implicit none
     private
 
-    public :: NTAB, CHUNK, MAX_ARMS, MAX_CLIP, MAX_CRIT, CRIT_TEST, CRIT_FORCE, speed_tables, build_tables, lane_pass
+    public :: NTAB, CHUNK, MAX_ARMS, MAX_STATE, MAX_CLIP, MAX_CRIT, CRIT_TEST, CRIT_FORCE, speed_tables, build_tables, lane_pass
     public :: NEGLIGIBLE, epow_n, em1pow_n, arm_sum, free_advance
 
     ! Steps covered by one table (e_k**j, the w row of E**j): a longer
@@ -59,14 +59,20 @@ module pyfric_prony_runs
     ! its totals; a pass with more gives up that shortcut (they are rare:
     ! measured 123 of 617284 contact sites on the benchmark grid).
     integer, parameter :: MAX_CLIP = 64
+    ! Chunks of the free search within one table (j = 2, 2 + CHUNK, ...).
+    integer, parameter :: NBLOCK = (NTAB + CHUNK - 2) / CHUNK
     ! Sites of small margin a pass lists (kind CRIT_TEST: the contact
     ! test's |g - wf|; CRIT_FORCE: a contact site's |f| before the clip),
     ! for the exact check of a Newton step (pyfric_prony.f90); a pass with
     ! more lists none (measured: 12 per pass below 1e-3 g_max).
     integer, parameter :: MAX_CRIT = 64
     integer, parameter :: CRIT_TEST = 1, CRIT_FORCE = 2
-    ! Most arms a material may have (pyfric.prony_contact.MAX_ARMS).
+    ! Most arms a material may have (pyfric.prony_contact.MAX_ARMS), and
+    ! the state padded to whole vectors.  Temporaries of the state's size
+    ! are declared with these bounds: arrays of run-time size would be
+    ! heap allocations, several per run.
     integer, parameter :: MAX_ARMS = 128
+    integer, parameter :: MAX_STATE = 8 * ((MAX_ARMS + 8) / 8)
     ! An arm whose factor e_k**j is below this leaves a contact run's
     ! sums: its term is below 2**-64 of G_k times the run's constant.
     real(dp), parameter :: NEGLIGIBLE = 2.0_dp**(-64)
@@ -100,6 +106,7 @@ module pyfric_prony_runs
         real(dp), allocatable :: xp(:, :, :)  ! E**(2**i) - I, (0:m, 0:m, 0:nb-1)
         real(dp), allocatable :: xq(:, :, :)  ! the same with rows padded by 0, (0:ms-1, 0:m, 0:nb-1)
         real(dp), allocatable :: wt(:, :)     ! w row of E**j, (NTAB + CHUNK, 0:m), 0 beyond NTAB
+        real(dp), allocatable :: wtmin(:, :)  ! its least over each block of the free search, >= 0, (NBLOCK, 0:m)
         real(dp), allocatable :: zk(:, :)     ! Z, (m, n)
         real(dp), allocatable :: cz(:, :)     ! prefix sums of Z, (m, 0:n)
         real(dp), allocatable :: rk(:, :)     ! slopes filtered backwards, (m, n + 1)
@@ -161,7 +168,7 @@ contains
         real(dp), intent(in) :: ginf, gk(m), tau(m), eta_p, v, dx, zs(n), ss(n)
         type(speed_tables), intent(inout) :: tb
         integer, parameter :: ZBLOCK = 64
-        real(dp) :: dt, z(m), c(m), cs(m), zb(ZBLOCK, m)
+        real(dp) :: dt, dz, c(MAX_ARMS), zb(ZBLOCK, MAX_ARMS)
         integer :: i, j, k, i0, nbk
 
         tb%m = m
@@ -183,7 +190,7 @@ contains
             allocate(tb%gk(m), tb%rate(m), tb%em1(m), tb%q(m), tb%a(m), tb%p(m), tb%w1(m))
             allocate(tb%epow(m, 0:NTAB), tb%em1pow(m, 0:NTAB), tb%te(0:NTAB + CHUNK, m))
             allocate(tb%kfirst(0:NTAB), tb%xp(0:m, 0:m, 0:tb%nb - 1), tb%wt(NTAB + CHUNK, 0:m))
-            allocate(tb%xq(0:tb%ms - 1, 0:m, 0:tb%nb - 1))
+            allocate(tb%xq(0:tb%ms - 1, 0:m, 0:tb%nb - 1), tb%wtmin(NBLOCK, 0:m))
             allocate(tb%zk(m, n), tb%cz(m, 0:n), tb%fz(n + CHUNK), tb%wz(n + CHUNK))
             allocate(tb%rk(m, n + 1))
         end if
@@ -249,6 +256,11 @@ contains
         end do
         tb%rho = sum(tb%wt(NTAB, :))
         tb%wt(NTAB + 1:, :) = 0.0_dp
+        ! the free search's blocks are j = 2 + CHUNK (b - 1) ... (lane_pass)
+        do i = 1, NBLOCK
+            tb%wtmin(i, :) = max(minval(tb%wt(2 + CHUNK * (i - 1):min(1 + CHUNK * i, NTAB), :), &
+                                        dim=1), 0.0_dp)
+        end do
         tb%w1w = tb%wt(1, 0)
         tb%w1 = tb%wt(1, 1:m)
         tb%c1 = tb%w1w + sum(tb%w1)
@@ -259,18 +271,23 @@ contains
         ! its force and free-compression sums (the module comment).
         ! In blocks of ZBLOCK sites: the recursion vectorised over the arms,
         ! then FZ and WZ vectorised over the block's sites (arms in order).
-        c = 1.0_dp + tb%em1
-        z = 0.0_dp
-        cs = 0.0_dp
+        c(1:m) = 1.0_dp + tb%em1
         tb%cz(:, 0) = 0.0_dp
         do i0 = 1, n, ZBLOCK
             nbk = min(ZBLOCK, n - i0 + 1)
             do i = i0, i0 + nbk - 1
-                if (i > 1) z = c * z - tb%p * (zs(i - 1) - zs(i))
-                cs = cs + z
-                tb%zk(:, i) = z
-                tb%cz(:, i) = cs
-                zb(i - i0 + 1, :) = z
+                if (i == 1) then
+                    tb%zk(:, 1) = 0.0_dp
+                else
+                    dz = zs(i - 1) - zs(i)
+                    do k = 1, m
+                        tb%zk(k, i) = c(k) * tb%zk(k, i - 1) - tb%p(k) * dz
+                    end do
+                end if
+                do k = 1, m
+                    tb%cz(k, i) = tb%cz(k, i - 1) + tb%zk(k, i)
+                    zb(i - i0 + 1, k) = tb%zk(k, i)
+                end do
             end do
             tb%fz(i0:i0 + nbk - 1) = 0.0_dp
             tb%wz(i0:i0 + nbk - 1) = 0.0_dp
@@ -285,7 +302,9 @@ contains
         ! totals' derivatives over a contact run (pyfric_prony.f90).
         tb%rk(:, n + 1) = 0.0_dp
         do i = n, 1, -1
-            tb%rk(:, i) = ss(i) + c * tb%rk(:, i + 1)
+            do k = 1, m
+                tb%rk(k, i) = ss(i) + c(k) * tb%rk(k, i + 1)
+            end do
         end do
     end subroutine build_tables
 
@@ -294,7 +313,7 @@ contains
         type(speed_tables), intent(inout) :: tb
 
         deallocate(tb%gk, tb%rate, tb%em1, tb%q, tb%a, tb%p, tb%w1, tb%epow, tb%em1pow, &
-                   tb%te, tb%kfirst, tb%xp, tb%xq, tb%wt, tb%zk, tb%cz, tb%rk, tb%fz, tb%wz)
+                   tb%te, tb%kfirst, tb%xp, tb%xq, tb%wt, tb%wtmin, tb%zk, tb%cz, tb%rk, tb%fz, tb%wz)
     end subroutine release_tables
 
     !> x <- E**nsteps x with E**nsteps - I applied as binary powers, the
@@ -304,26 +323,27 @@ contains
         type(speed_tables), intent(in) :: tb
         integer, intent(in) :: nsteps
         real(dp), intent(inout) :: x(0:tb%m), r(0:tb%m)
-        real(dp) :: xs(0:tb%ms - 1), dxs(0:tb%ms - 1), acs(0:tb%ms - 1)
-        integer :: i, left, c, m
+        real(dp) :: xs(0:MAX_STATE - 1), dxs(0:MAX_STATE - 1), acs(0:MAX_STATE - 1)
+        integer :: i, left, c, m, ms
 
         m = tb%m
-        xs = 0.0_dp
+        ms = tb%ms
+        xs(0:ms - 1) = 0.0_dp
         xs(0:m) = x
         left = nsteps
         i = 0
         do while (left > 0)
             if (btest(left, 0)) then
                 ! Rows vectorised (padded to full vectors), two sums.
-                dxs = tb%xq(:, 0, i) * xs(0)
-                acs = 0.0_dp
+                dxs(0:ms - 1) = tb%xq(:, 0, i) * xs(0)
+                acs(0:ms - 1) = 0.0_dp
                 do c = 1, m - 1, 2
-                    dxs = dxs + tb%xq(:, c, i) * xs(c)
-                    acs = acs + tb%xq(:, c + 1, i) * xs(c + 1)
+                    dxs(0:ms - 1) = dxs(0:ms - 1) + tb%xq(:, c, i) * xs(c)
+                    acs(0:ms - 1) = acs(0:ms - 1) + tb%xq(:, c + 1, i) * xs(c + 1)
                 end do
-                if (mod(m, 2) == 1) dxs = dxs + tb%xq(:, m, i) * xs(m)
-                dxs = dxs + acs
-                xs = xs + dxs
+                if (mod(m, 2) == 1) dxs(0:ms - 1) = dxs(0:ms - 1) + tb%xq(:, m, i) * xs(m)
+                dxs(0:ms - 1) = dxs(0:ms - 1) + acs(0:ms - 1)
+                xs(0:ms - 1) = xs(0:ms - 1) + dxs(0:ms - 1)
                 r = r + dxs(0:m)
             end if
             left = left / 2
@@ -351,24 +371,24 @@ contains
 
     !> One pass of one lane at indentation d over the profile zs (slopes
     !> ss, both in visiting order, n sites followed by CHUNK sites of
-    !> padding; s2c the prefix sums of ss**2), starting from the state x = (w, u) after the last site.
+    !> padding; s2c the prefix sums of ss**2, zmin(i) the least of
+    !> zs(i:i+CHUNK-1)), starting from the state x = (w, u) after the last site.
     !> Returns the state at the end in x, the residual r = x_end - x_start
     !> as a sum of increments, the totals tot = (sum f, sum f*slope,
     !> contact sites, sum slope**2 over them) with f per 4 dx (Pa m), the
-    !> runs (len > 0 contact, < 0 free), the smallest distance of any
-    !> site's interference from its free compression (mg, m) and of any
-    !> contact site's unclipped force from 0 (mf, Pa m), which bound how
-    !> far the start state can move before the contact set or a clip
-    !> changes, and the contact sites whose force was clipped to 0
-    !> (clip(1:nclip), nclip = -1 when more than MAX_CLIP), and in site
-    !> order the margins below tau (test) or kf tau (force): site, kind and
-    !> margin (ncrit = -1 when more than MAX_CRIT).  With record: w, f and
-    !> the contact flag of every site.
-    subroutine lane_pass(tb, n, zs, ss, s2c, d, tau, x, r, tot, nrun, runs, mg, mf, nclip, &
-                         clip, ncrit, csite, ckind, cmarg, record, wrec, frec, crec)
+    !> runs (len > 0 contact, < 0 free), a lower bound of every site's
+    !> |g - wf| (mg, m) and of every contact site's |f| before the clip
+    !> (mf, Pa m), the contact sites whose force was clipped to 0 (clip(1:nclip), nclip = -1 when more than MAX_CLIP),
+    !> and in site order every margin below tau (kind CRIT_TEST: a site's
+    !> |g - wf|, m) or kf tau (CRIT_FORCE: a contact site's |f| before the
+    !> clip, Pa m): site, kind and margin (ncrit = -1 when more than
+    !> MAX_CRIT); every other margin is at least tau (kf tau).  With
+    !> record: w, f and the contact flag of every site.
+    subroutine lane_pass(tb, n, zs, ss, s2c, zmin, d, tau, x, r, tot, nrun, runs, mg, mf, &
+                         nclip, clip, ncrit, csite, ckind, cmarg, record, wrec, frec, crec)
         type(speed_tables), intent(in) :: tb
         integer, intent(in) :: n
-        real(dp), intent(in) :: zs(:), ss(:), s2c(0:), d, tau
+        real(dp), intent(in) :: zs(:), ss(:), s2c(0:), zmin(:), d, tau
         real(dp), intent(inout) :: x(0:tb%m)
         real(dp), intent(out) :: r(0:tb%m), tot(4), mg, mf
         integer, intent(out) :: nrun, runs(:), nclip, clip(MAX_CLIP)
@@ -391,9 +411,9 @@ contains
         tauf = tb%kf * tau
         accf = 0.0_dp
         accfx = 0.0_dp
-        s2 = 0.0_dp
         minmg = huge(1.0_dp)
         minmf = huge(1.0_dp)
+        s2 = 0.0_dp
         ncount = 0
         if (record) then
             frec = 0.0_dp
@@ -426,7 +446,7 @@ contains
         !> first step explicitly, then chunks; leaves s at the site after
         !> the run and x in the state at its last site.
         subroutine contact_run()
-            real(dp) :: vk(m), c(m), c0(m), cw(m), cg(m)
+            real(dp) :: vk(MAX_ARMS), c(MAX_ARMS), c0(MAX_ARMS), cw(MAX_ARMS), cg(MAX_ARMS)
             real(dp) :: wacc(CHUNK), facc(CHUNK), marg(CHUNK), fv(CHUNK)
             real(dp) :: g, gw, f, fval, gs, gt, gi, gp
             integer :: pos(CHUNK), a, j0, jt, nj, nt, jj, k, t, len, lim
@@ -435,12 +455,12 @@ contains
             g = d - zs(s)
             gs = g
             gw = g - x(0)
-            vk = x(1:m) - x(0)
-            c = tb%em1 * vk + tb%q * gw          ! u increments of the step
-            r(1:m) = r(1:m) + c
+            vk(1:m) = x(1:m) - x(0)
+            c(1:m) = tb%em1 * vk(1:m) + tb%q * gw      ! u increments of the step
+            r(1:m) = r(1:m) + c(1:m)
             r(0) = r(0) + gw
-            vk = vk + (c - gw)
-            fval = tb%ginf * g + tb%eta_dt * gw - arm_sum(m, tb%gk, vk)
+            vk(1:m) = vk(1:m) + (c(1:m) - gw)
+            fval = tb%ginf * g + tb%eta_dt * gw - arm_sum(m, tb%gk, vk(1:m))
             f = max(fval, 0.0_dp)
             accf(1) = accf(1) + f
             accfx(1) = accfx(1) + f * ss(s)
@@ -453,8 +473,8 @@ contains
                 frec(s) = f
                 crec(s) = 1
             end if
-            c0 = vk - tb%zk(:, s)
-            c = c0
+            c0(1:m) = vk(1:m) - tb%zk(:, s)
+            c(1:m) = c0(1:m)
             a = s
             jt = 0
             ! Sites a + j, j = jt + 1, ...: chunks while the contact lasts.
@@ -462,14 +482,14 @@ contains
                 j0 = jt + 1
                 if (a + j0 > n) exit
                 if (j0 > NTAB) then
-                    c = c * tb%te(NTAB, :)
+                    c(1:m) = c(1:m) * tb%te(NTAB, :)
                     a = a + NTAB
                     jt = jt - NTAB
                     j0 = j0 - NTAB
                 end if
                 nj = min(CHUNK, n - (a + j0) + 1, NTAB + 1 - j0)
-                cw = tb%w1 * c
-                cg = tb%gk * c
+                cw(1:m) = tb%w1 * c(1:m)
+                cg(1:m) = tb%gk * c(1:m)
                 ! (accumulators from zero, FZ and WZ added after: a copy
                 ! into them first costs a store-forwarding stall)
                 wacc = 0.0_dp
@@ -489,8 +509,9 @@ contains
                     pos(jj) = merge(jj, CHUNK + 1, .not. marg(jj) > 0.0_dp)
                 end do
                 nt = min(nj, minval(pos) - 1)
-                ! Totals and margins of the sites tested (the run's and the
-                ! free one after it), and the run's clipped sites.
+                ! Totals of the run's sites; flags for its clipped sites and
+                ! for margins below the thresholds (the run's sites and the
+                ! free one after it), rare: listed one by one.
                 lim = min(nt + 1, nj)
                 do jj = 1, CHUNK
                     f = merge(max(fv(jj), 0.0_dp), 0.0_dp, jj <= nt)
@@ -498,22 +519,15 @@ contains
                     accfx(jj) = accfx(jj) + f * ss(a + j0 + jj - 1)
                     minmg(jj) = min(minmg(jj), merge(abs(marg(jj)), huge(1.0_dp), jj <= lim))
                     minmf(jj) = min(minmf(jj), merge(abs(fv(jj)), huge(1.0_dp), jj <= nt))
-                    pos(jj) = merge(1, 0, jj <= nt .and. .not. fv(jj) > 0.0_dp)
-                end do
-                if (sum(pos) > 0) then
-                    do jj = 1, nt
-                        if (.not. fv(jj) > 0.0_dp) call add_clip(a + j0 + jj - 1)
-                    end do
-                end if
-                ! margins below the thresholds, in site order
-                do jj = 1, CHUNK
-                    pos(jj) = merge(1, 0, (jj <= lim .and. abs(marg(jj)) < tau) &
-                                          .or. (jj <= nt .and. abs(fv(jj)) < tauf))
+                    pos(jj) = merge(1, 0, (jj <= nt .and. .not. abs(fv(jj)) >= tauf) &
+                                          .or. (jj <= lim .and. abs(marg(jj)) < tau))
                 end do
                 if (sum(pos) > 0) then
                     do jj = 1, lim
                         call add_crit(a + j0 + jj - 1, CRIT_TEST, abs(marg(jj)))
-                        if (jj <= nt) call add_crit(a + j0 + jj - 1, CRIT_FORCE, abs(fv(jj)))
+                        if (jj > nt) cycle
+                        if (.not. fv(jj) > 0.0_dp) call add_clip(a + j0 + jj - 1)
+                        call add_crit(a + j0 + jj - 1, CRIT_FORCE, abs(fv(jj)))
                     end do
                 end if
                 ncount = ncount + nt
@@ -531,7 +545,7 @@ contains
             t = a + jt
             len = t - s
             gt = d - zs(t)
-            vk = tb%te(jt, :) * c + tb%zk(:, t)
+            vk(1:m) = tb%te(jt, :) * c(1:m) + tb%zk(:, t)
             if (len > 0) then
                 do k = 1, m
                     r(k) = r(k) + (em1pow_n(tb, k, len) * c0(k) &
@@ -540,7 +554,7 @@ contains
                 r(0) = r(0) + (gt - gs)
             end if
             x(0) = gt
-            x(1:m) = vk + gt
+            x(1:m) = vk(1:m) + gt
             s2 = s2 + (s2c(t) - s2c(s - 1))
             call add_run(nrun, runs, len + 1)
             s = t + 1
@@ -585,18 +599,31 @@ contains
         !> following sites with the table wt for the next contact site,
         !> materialises the state before it and leaves s there (or at n + 1).
         subroutine free_run()
-            real(dp) :: wa(CHUNK), wb(CHUNK), gap(CHUNK)
-            integer :: c, j0, nj, jmax, hit, nfree, pos, jj
+            real(dp) :: wa(CHUNK), wb(CHUNK), gap(CHUNK), lb(NBLOCK), bound
+            integer :: flag(CHUNK), c, j0, nj, jmax, hit, nfree, pos, jj
 
             do
                 ! Site s is free (its free compression is wf).  The free
                 ! compression j - 1 steps later is wt(j, :).x; CHUNK of them
-                ! at a time, as two independent sums.
+                ! at a time, as two independent sums.  A chunk whose free
+                ! compressions all exceed the window's largest interference
+                ! by tau (a bound: wt >= 0, x >= 0) is passed over.
                 if (record) wrec(s) = wf
                 jmax = min(NTAB, n - s + 1)
                 hit = 0
+                lb = 0.0_dp
+                do c = 0, m
+                    lb = lb + tb%wtmin(:, c) * max(x(c), 0.0_dp)
+                end do
                 do j0 = 2, jmax, CHUNK
                     nj = min(CHUNK, jmax - j0 + 1)
+                    if (.not. record) then
+                        bound = lb((j0 - 2) / CHUNK + 1) - (d - zmin(s + j0 - 1))
+                        if (bound > tau) then
+                            minmg(1) = min(minmg(1), bound)
+                            cycle
+                        end if
+                    end if
                     wa = tb%wt(j0:j0 + CHUNK - 1, 0) * x(0)
                     wb = 0.0_dp
                     do c = 1, m - 1, 2
@@ -606,10 +633,17 @@ contains
                     if (mod(m, 2) == 1) wa = wa + tb%wt(j0:j0 + CHUNK - 1, m) * x(m)
                     wa = wa + wb
                     gap = d - zs(s + j0 - 1:s + j0 + CHUNK - 2) - wa
-                    ! the first site in contact, if any (positions up to nj count)
-                    pos = minval(merge(IOTA, CHUNK + 1, gap > 0.0_dp .and. IOTA <= nj))
-                    minmg = min(minmg, merge(abs(gap), huge(1.0_dp), IOTA <= min(pos, nj)))
-                    if (any(abs(gap) < tau .and. IOTA <= min(pos, nj))) then
+                    ! the first site in contact, if any (positions up to nj
+                    ! count), and margins below tau up to it
+                    do jj = 1, CHUNK
+                        flag(jj) = merge(jj, CHUNK + 1, gap(jj) > 0.0_dp .and. jj <= nj)
+                    end do
+                    pos = minval(flag)
+                    do jj = 1, CHUNK
+                        minmg(jj) = min(minmg(jj), merge(abs(gap(jj)), huge(1.0_dp), jj <= min(pos, nj)))
+                        flag(jj) = merge(1, 0, abs(gap(jj)) < tau .and. jj <= min(pos, nj))
+                    end do
+                    if (sum(flag) > 0) then
                         do jj = 1, min(pos, nj)
                             call add_crit(s + j0 + jj - 2, CRIT_TEST, abs(gap(jj)))
                         end do
