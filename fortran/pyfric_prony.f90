@@ -87,9 +87,9 @@ module pyfric_prony
                                              ieee_set_underflow_mode
     use pyfric_kinds, only: dp
     use pyfric_prony_free, only: free_increment
-    use pyfric_prony_runs, only: NTAB, CHUNK, MAX_ARMS, MAX_STATE, MAX_CLIP, MAX_CRIT, CRIT_TEST, &
-                                 NEGLIGIBLE, speed_tables, build_tables, lane_pass, epow_n, &
-                                 em1pow_n, arm_sum, free_advance
+    use pyfric_prony_runs, only: NTAB, CHUNK, MAX_ARMS, MAX_CLIP, MAX_CRIT, speed_tables, &
+                                 build_tables, lane_pass, arm_sum, pass_derivatives, &
+                                 listed_sites_kept
     implicit none
     private
 
@@ -102,8 +102,9 @@ module pyfric_prony
     ! A pass lists the sites whose margin is below this times g_max, so
     ! that a Newton step shorter than that can be checked site by site.
     real(dp), parameter :: CRIT_REL = 1.0e-3_dp
-    ! Margins must exceed SAFETY times their change, plus ROUNDING g_max.
-    real(dp), parameter :: SAFETY = 1.001_dp, ROUNDING = 1.0e-14_dp
+    ! A step is checked when below the listing threshold by this factor
+    ! (pyfric_prony_runs.f90, listed_sites_kept).
+    real(dp), parameter :: SAFETY = 1.001_dp
 
     !> Arrays of one lane's Newton iteration, allocated once per driver
     !> call for its arm count and profile length (m, n) and reused by every
@@ -128,153 +129,6 @@ contains
     ! ------------------------------------------------------------------
     ! The pass map's Jacobian and the Newton step
     ! ------------------------------------------------------------------
-
-    !> Derivatives of one pass with the given runs with respect to its
-    !> start state x0 (docs/model.md section 8: for fixed contact and
-    !> clipped sites a pass is affine in x0):
-    !>  - y(:, 1:ns), the columns cols(1:ns) of Y = P - I that the Newton
-    !>    step needs (module comment): with full, every column (w's too);
-    !>    otherwise the arms', those that have forgotten x0 by the end of a
-    !>    first contact run being dropped after it;
-    !>  - gtot(1:2, 0:m) = d(sum f)/dx0 and d(sum f*slope)/dx0 for every
-    !>    component (the dropped arms' from the first run, where they act;
-    !>    w's only with full).
-    !> T = I + Y is the derivative of the state, and a run whose linear
-    !> part is M takes Y to M Y + (M - I):
-    !>   contact run of len sites from site s: the first step takes w_old
-    !>   from T's w row, then w = g (w row of T zero) and each arm decays
-    !>   by e_k,
-    !>     T_k <- e_k**len T_k + e_k**(len-1) a_k T_w;
-    !>   the strains' derivatives are dv_k = e_k T_k + (p_k - e_k) T_w at s
-    !>   and e_k**j dv_k j sites on, so its forces contribute
-    !>     d(sum f)       = -eta_p/dt T_w      - sum_k G_k S_k dv_k,
-    !>     d(sum f slope) = -eta_p/dt T_w sl_s - sum_k G_k Q_k dv_k,
-    !>   S_k = sum_j e_k**j and Q_k = sum_j e_k**j sl_s+j over its unclipped
-    !>   sites: closed forms ((e_k**len - 1)/(e_k - 1), R_k,s - e_k**len
-    !>   R_k,s+len) less the clipped sites' terms;
-    !>   free run of len sites: T <- E**len T, by binary powers.
-    pure subroutine pass_derivatives(tb, ss, nrun, runs, nclip, clip, full, ns, cols, y, &
-                                     gtot, t)
-        type(speed_tables), intent(in) :: tb
-        real(dp), intent(in) :: ss(:)
-        integer, intent(in) :: nrun, runs(nrun), nclip, clip(:)
-        logical, intent(in) :: full
-        integer, intent(out) :: ns, cols(tb%m + 1)
-        real(dp), intent(out) :: y(0:tb%ms - 1, tb%m + 1), gtot(2, 0:tb%m)
-        real(dp), intent(inout) :: t(0:tb%ms - 1, tb%m + 1)     ! workspace
-        real(dp) :: ep(0:MAX_STATE - 1), ep1a(0:MAX_STATE - 1)
-        real(dp) :: e(MAX_ARMS), sk(MAX_ARMS), qk(MAX_ARMS), as(MAX_ARMS), aq(MAX_ARMS)
-        real(dp) :: tw, ej, bs, bq, eta_s, eta_q, g1, g2
-        integer :: ir, len, k, m, i, j, c, s, ic, jj, nkeep, ms
-
-        m = tb%m
-        ms = tb%ms
-        if (full) then
-            ns = m + 1
-            cols = [(k, k = 0, m)]
-        else
-            ns = m
-            cols(1:m) = [(k, k = 1, m)]
-        end if
-        y = 0.0_dp
-        gtot = 0.0_dp
-        ep(0:ms - 1) = 0.0_dp
-        ep1a(0:ms - 1) = 0.0_dp
-        e(1:m) = tb%epow(:, 1)
-        s = 1
-        ic = 1
-        do ir = 1, nrun
-            len = runs(ir)
-            if (len > 0) then
-                ! The run's force sums, then its clipped sites taken out.
-                do k = 1, m
-                    if (tb%em1(k) < 0.0_dp) then
-                        sk(k) = em1pow_n(tb, k, len) / tb%em1(k)
-                    else
-                        sk(k) = real(len, dp)
-                    end if
-                    qk(k) = tb%rk(k, s) - epow_n(tb, k, len) * tb%rk(k, s + len)
-                end do
-                eta_s = tb%eta_dt
-                eta_q = tb%eta_dt * ss(s)
-                do while (ic <= nclip)
-                    if (clip(ic) >= s + len) exit
-                    jj = clip(ic) - s
-                    do k = 1, m
-                        ej = epow_n(tb, k, jj)
-                        sk(k) = sk(k) - ej
-                        qk(k) = qk(k) - ej * ss(clip(ic))
-                    end do
-                    if (jj == 0) then
-                        eta_s = 0.0_dp
-                        eta_q = 0.0_dp
-                    end if
-                    ic = ic + 1
-                end do
-                as(1:m) = tb%gk * sk(1:m) * e(1:m)
-                aq(1:m) = tb%gk * qk(1:m) * e(1:m)
-                bs = arm_sum(m, tb%gk * sk(1:m), tb%p - e(1:m))
-                bq = arm_sum(m, tb%gk * qk(1:m), tb%p - e(1:m))
-                do j = 1, ns
-                    c = cols(j)
-                    tw = y(0, j)
-                    if (c == 0) tw = tw + 1.0_dp
-                    g1 = arm_sum(m, as(1:m), y(1:m, j))
-                    g2 = arm_sum(m, aq(1:m), y(1:m, j))
-                    if (c > 0) then
-                        g1 = g1 + as(c)
-                        g2 = g2 + aq(c)
-                    end if
-                    gtot(1, c) = gtot(1, c) - ((eta_s + bs) * tw + g1)
-                    gtot(2, c) = gtot(2, c) - ((eta_q + bq) * tw + g2)
-                end do
-                ! The run's factors per arm row (0 in the w row and padding).
-                do k = 1, m
-                    ep(k) = epow_n(tb, k, len)
-                    ep1a(k) = epow_n(tb, k, len - 1) * tb%a(k)
-                end do
-                do j = 1, ns
-                    c = cols(j)
-                    tw = y(0, j)
-                    if (c == 0) tw = tw + 1.0_dp
-                    y(:, j) = ep(0:ms - 1) * y(:, j) + ep1a(0:ms - 1) * tw
-                    if (c > 0) y(c, j) = y(c, j) + em1pow_n(tb, c, len)
-                    if (c == 0) y(0, j) = -1.0_dp
-                end do
-                if (ir == 1 .and. .not. full) then
-                    ! Arms that have forgotten x0 leave the system.
-                    nkeep = 0
-                    do j = 1, ns
-                        if (epow_n(tb, cols(j), len) < NEGLIGIBLE) cycle
-                        nkeep = nkeep + 1
-                        cols(nkeep) = cols(j)
-                        y(:, nkeep) = y(:, j)
-                    end do
-                    ns = nkeep
-                end if
-            else
-                i = 0
-                do while (-len > 0)
-                    if (btest(-len, 0)) then
-                        ! Y <- Y + X (Y + I): E**p T - I with T = I + Y (the
-                        ! columns' updates independent, rows vectorised).
-                        t(:, 1:ns) = y(:, 1:ns)
-                        do j = 1, ns
-                            t(cols(j), j) = t(cols(j), j) + 1.0_dp
-                        end do
-                        do c = 0, m
-                            do j = 1, ns
-                                y(:, j) = y(:, j) + tb%xq(:, c, i) * t(c, j)
-                            end do
-                        end do
-                    end if
-                    len = -((-len) / 2)
-                    i = i + 1
-                end do
-            end if
-            s = s + abs(runs(ir))
-        end do
-    end subroutine pass_derivatives
 
     !> LU factorisation with partial pivoting of a(1:n, 1:n), rows first
     !> scaled to unit maximum (the rows of P - I carry each arm's own rate,
@@ -469,102 +323,6 @@ contains
         end function same_sets
 
     end subroutine solve_lane
-
-    !> Whether a step dl of the start state changes none of the listed
-    !> margins (sites csite, kinds ckind, margins cmarg, in site order) by
-    !> as much as the margin: the change of each is exact (the pass is
-    !> affine for its runs), dl carried run by run as the state's change:
-    !>   contact run from s: dv_k = e_k dx_k + (p_k - e_k) dx_w; the test
-    !>   at site s + j + 1 moves by sum_k w1_k e_k**j dv_k, the force at
-    !>   s + j by -sum_k G_k e_k**j dv_k (less eta_p/dt dx_w at j = 0);
-    !>   after it dx = (0, e**(len-1) dv);
-    !>   free run entered at dx: the test j sites on moves by the w row of
-    !>   E**j dx (the table wt, re-anchored every NTAB sites); after it
-    !>   dx = E**len dx.
-    pure logical function listed_sites_kept(tb, nrun, runs, ncrit, csite, ckind, cmarg, dl, &
-                                            gmax) result(kept)
-        type(speed_tables), intent(in) :: tb
-        integer, intent(in) :: nrun, runs(nrun), ncrit, csite(:), ckind(:)
-        real(dp), intent(in) :: cmarg(:), dl(0:tb%m), gmax
-        real(dp) :: dx(0:MAX_ARMS), da(0:MAX_ARMS), dum(0:MAX_ARMS), dv(MAX_ARMS), e(MAX_ARMS)
-        real(dp) :: ej(MAX_ARMS), change
-        integer :: ir, len, s, t, ic, i, j, k, anchor, m
-
-        m = tb%m
-        kept = .false.
-        e = tb%epow(:, 1)
-        dx = dl
-        ic = 1
-        s = 1
-        do ir = 1, nrun
-            len = runs(ir)
-            if (len > 0) then
-                t = s + len - 1
-                dv = e * dx(1:m) + (tb%p - e) * dx(0)
-                if (ir == 1 .and. ic <= ncrit) then
-                    ! the first site's test: one free step from x0
-                    if (csite(ic) == 1 .and. ckind(ic) == CRIT_TEST) then
-                        change = tb%w1w * dx(0) + arm_sum(m, tb%w1, dx(1:m))
-                        if (.not. changes_less(change, cmarg(ic))) return
-                        ic = ic + 1
-                    end if
-                end if
-                do while (ic <= ncrit)
-                    i = csite(ic)
-                    if (i > t + 1) exit
-                    if (ckind(ic) == CRIT_TEST) then
-                        j = i - 1 - s
-                        do k = 1, m
-                            ej(k) = epow_n(tb, k, j)
-                        end do
-                        change = arm_sum(m, tb%w1 * ej, dv)
-                    else
-                        j = i - s
-                        do k = 1, m
-                            ej(k) = epow_n(tb, k, j)
-                        end do
-                        change = -arm_sum(m, tb%gk * ej, dv)
-                        if (j == 0) change = change - tb%eta_dt * dx(0)
-                    end if
-                    if (.not. changes_less(change, cmarg(ic))) return
-                    ic = ic + 1
-                end do
-                do k = 1, m
-                    ej(k) = epow_n(tb, k, len - 1)
-                end do
-                dx(0) = 0.0_dp
-                dx(1:m) = ej * dv
-            else
-                t = s - len - 1
-                anchor = s - 1
-                da = dx
-                do while (ic <= ncrit)
-                    i = csite(ic)
-                    if (i > t + 1 .or. (i == t + 1 .and. ckind(ic) /= CRIT_TEST)) exit
-                    j = i - anchor
-                    do while (j > NTAB)
-                        call free_advance(tb, NTAB, da, dum)
-                        anchor = anchor + NTAB
-                        j = j - NTAB
-                    end do
-                    change = arm_sum(m + 1, tb%wt(j, :), da)
-                    if (.not. changes_less(change, cmarg(ic))) return
-                    ic = ic + 1
-                end do
-                call free_advance(tb, -len, dx, dum)
-            end if
-            s = s + abs(len)
-        end do
-        kept = .true.
-
-    contains
-
-        pure logical function changes_less(change, margin)
-            real(dp), intent(in) :: change, margin
-            changes_less = SAFETY * abs(change) + ROUNDING * gmax < margin
-        end function changes_less
-
-    end function listed_sites_kept
 
     !> The start state's arms for the first pass (x0 after the deepest
     !> site, where w = g_max).  In the steady state every arm's mean over

@@ -47,7 +47,7 @@ module pyfric_prony_runs
     private
 
     public :: NTAB, CHUNK, MAX_ARMS, MAX_STATE, MAX_CLIP, MAX_CRIT, CRIT_TEST, CRIT_FORCE, speed_tables, build_tables, lane_pass
-    public :: NEGLIGIBLE, epow_n, em1pow_n, arm_sum, free_advance
+    public :: NEGLIGIBLE, arm_sum, pass_derivatives, listed_sites_kept
 
     ! Steps covered by one table (e_k**j, the w row of E**j): a longer
     ! contact run re-anchors its constants every NTAB sites, a longer free
@@ -67,6 +67,8 @@ module pyfric_prony_runs
     ! more lists none (measured: 12 per pass below 1e-3 g_max).
     integer, parameter :: MAX_CRIT = 64
     integer, parameter :: CRIT_TEST = 1, CRIT_FORCE = 2
+    ! A listed margin must exceed SAFETY times its change plus ROUNDING g_max.
+    real(dp), parameter :: SAFETY = 1.001_dp, ROUNDING = 1.0e-14_dp
     ! Most arms a material may have (pyfric.prony_contact.MAX_ARMS), and
     ! the state padded to whole vectors.  Temporaries of the state's size
     ! are declared with these bounds: arrays of run-time size would be
@@ -135,29 +137,21 @@ contains
         total = ((acc(1) + acc(5)) + (acc(3) + acc(7))) + ((acc(2) + acc(6)) + (acc(4) + acc(8)))
     end function arm_sum
 
-    !> e_k**len for any len >= 0 (the table up to NTAB).
-    pure real(dp) function epow_n(tb, k, len) result(e)
+    !> e_k**len and e_k**len - 1 of every arm, for any len >= 0 (the
+    !> tables up to NTAB), vectorised over the arms.
+    pure subroutine powers(tb, len, e, em)
         type(speed_tables), intent(in) :: tb
-        integer, intent(in) :: k, len
+        integer, intent(in) :: len
+        real(dp), intent(out) :: e(tb%m), em(tb%m)
 
         if (len <= NTAB) then
-            e = tb%epow(k, len)
+            e = tb%epow(:, len)
+            em = tb%em1pow(:, len)
         else
-            e = exp(-real(len, dp) * tb%rate(k))
+            e = exp(-real(len, dp) * tb%rate)
+            em = expm1(-real(len, dp) * tb%rate)
         end if
-    end function epow_n
-
-    !> e_k**len - 1 for any len >= 0, accurate relative to itself.
-    pure real(dp) function em1pow_n(tb, k, len) result(e)
-        type(speed_tables), intent(in) :: tb
-        integer, intent(in) :: k, len
-
-        if (len <= NTAB) then
-            e = tb%em1pow(k, len)
-        else
-            e = expm1(-real(len, dp) * tb%rate(k))
-        end if
-    end function em1pow_n
+    end subroutine powers
 
     !> The tables of one speed v > 0 (v = 0: the elastic limit, every arm
     !> and the dashpot relaxed within the step) on the profile zs (n sites
@@ -547,10 +541,9 @@ contains
             gt = d - zs(t)
             vk(1:m) = tb%te(jt, :) * c(1:m) + tb%zk(:, t)
             if (len > 0) then
-                do k = 1, m
-                    r(k) = r(k) + (em1pow_n(tb, k, len) * c0(k) &
-                        + tb%em1(k) * (tb%cz(k, t - 1) - tb%cz(k, s - 1)) + tb%q(k) * (gt - gs))
-                end do
+                call powers(tb, len, cw(1:m), cg(1:m))
+                r(1:m) = r(1:m) + (cg(1:m) * c0(1:m) &
+                    + tb%em1 * (tb%cz(:, t - 1) - tb%cz(:, s - 1)) + tb%q * (gt - gs))
                 r(0) = r(0) + (gt - gs)
             end if
             x(0) = gt
@@ -670,6 +663,243 @@ contains
         end subroutine free_run
 
     end subroutine lane_pass
+
+    ! ------------------------------------------------------------------
+    ! A pass's derivatives with respect to its start state
+    ! ------------------------------------------------------------------
+
+    !> Derivatives of one pass with the given runs with respect to its
+    !> start state x0 (docs/model.md section 8: for fixed contact and
+    !> clipped sites a pass is affine in x0):
+    !>  - y(:, 1:ns), the columns cols(1:ns) of Y = P - I that the Newton
+    !>    step needs (module comment): with full, every column (w's too);
+    !>    otherwise the arms', those that have forgotten x0 by the end of a
+    !>    first contact run being dropped after it;
+    !>  - gtot(1:2, 0:m) = d(sum f)/dx0 and d(sum f*slope)/dx0 for every
+    !>    component (the dropped arms' from the first run, where they act;
+    !>    w's only with full).
+    !> T = I + Y is the derivative of the state, and a run whose linear
+    !> part is M takes Y to M Y + (M - I):
+    !>   contact run of len sites from site s: the first step takes w_old
+    !>   from T's w row, then w = g (w row of T zero) and each arm decays
+    !>   by e_k,
+    !>     T_k <- e_k**len T_k + e_k**(len-1) a_k T_w;
+    !>   the strains' derivatives are dv_k = e_k T_k + (p_k - e_k) T_w at s
+    !>   and e_k**j dv_k j sites on, so its forces contribute
+    !>     d(sum f)       = -eta_p/dt T_w      - sum_k G_k S_k dv_k,
+    !>     d(sum f slope) = -eta_p/dt T_w sl_s - sum_k G_k Q_k dv_k,
+    !>   S_k = sum_j e_k**j and Q_k = sum_j e_k**j sl_s+j over its unclipped
+    !>   sites: closed forms ((e_k**len - 1)/(e_k - 1), R_k,s - e_k**len
+    !>   R_k,s+len) less the clipped sites' terms;
+    !>   free run of len sites: T <- E**len T, by binary powers.
+    pure subroutine pass_derivatives(tb, ss, nrun, runs, nclip, clip, full, ns, cols, y, &
+                                     gtot, t)
+        type(speed_tables), intent(in) :: tb
+        real(dp), intent(in) :: ss(:)
+        integer, intent(in) :: nrun, runs(nrun), nclip, clip(:)
+        logical, intent(in) :: full
+        integer, intent(out) :: ns, cols(tb%m + 1)
+        real(dp), intent(out) :: y(0:tb%ms - 1, tb%m + 1), gtot(2, 0:tb%m)
+        real(dp), intent(inout) :: t(0:tb%ms - 1, tb%m + 1)     ! workspace
+        real(dp) :: ep(0:MAX_STATE - 1), ep1a(0:MAX_STATE - 1), em(0:MAX_ARMS), ep1(MAX_ARMS)
+        real(dp) :: e(MAX_ARMS), sk(MAX_ARMS), qk(MAX_ARMS), as(MAX_ARMS), aq(MAX_ARMS)
+        real(dp) :: ej(MAX_ARMS), dum(MAX_ARMS)
+        real(dp) :: tw, bs, bq, eta_s, eta_q, g1, g2
+        integer :: ir, len, k, m, i, j, c, s, ic, jj, nkeep, ms
+
+        m = tb%m
+        ms = tb%ms
+        if (full) then
+            ns = m + 1
+            cols = [(k, k = 0, m)]
+        else
+            ns = m
+            cols(1:m) = [(k, k = 1, m)]
+        end if
+        y = 0.0_dp
+        gtot = 0.0_dp
+        ep(0:ms - 1) = 0.0_dp
+        ep1a(0:ms - 1) = 0.0_dp
+        e(1:m) = tb%epow(:, 1)
+        s = 1
+        ic = 1
+        do ir = 1, nrun
+            len = runs(ir)
+            if (len > 0) then
+                ! The run's force sums, then its clipped sites taken out.
+                call powers(tb, len, ep(1:m), em(1:m))
+                call powers(tb, len - 1, ep1(1:m), dum(1:m))
+                sk(1:m) = merge(em(1:m) / tb%em1, real(len, dp), tb%em1 < 0.0_dp)
+                qk(1:m) = tb%rk(:, s) - ep(1:m) * tb%rk(:, s + len)
+                eta_s = tb%eta_dt
+                eta_q = tb%eta_dt * ss(s)
+                do while (ic <= nclip)
+                    if (clip(ic) >= s + len) exit
+                    jj = clip(ic) - s
+                    call powers(tb, jj, ej(1:m), dum(1:m))
+                    sk(1:m) = sk(1:m) - ej(1:m)
+                    qk(1:m) = qk(1:m) - ej(1:m) * ss(clip(ic))
+                    if (jj == 0) then
+                        eta_s = 0.0_dp
+                        eta_q = 0.0_dp
+                    end if
+                    ic = ic + 1
+                end do
+                as(1:m) = tb%gk * sk(1:m) * e(1:m)
+                aq(1:m) = tb%gk * qk(1:m) * e(1:m)
+                bs = arm_sum(m, tb%gk * sk(1:m), tb%p - e(1:m))
+                bq = arm_sum(m, tb%gk * qk(1:m), tb%p - e(1:m))
+                do j = 1, ns
+                    c = cols(j)
+                    tw = y(0, j)
+                    if (c == 0) tw = tw + 1.0_dp
+                    g1 = arm_sum(m, as(1:m), y(1:m, j))
+                    g2 = arm_sum(m, aq(1:m), y(1:m, j))
+                    if (c > 0) then
+                        g1 = g1 + as(c)
+                        g2 = g2 + aq(c)
+                    end if
+                    gtot(1, c) = gtot(1, c) - ((eta_s + bs) * tw + g1)
+                    gtot(2, c) = gtot(2, c) - ((eta_q + bq) * tw + g2)
+                end do
+                ! The run's factors per arm row (0 in the w row and padding).
+                ep(0) = 0.0_dp
+                ep1a(0) = 0.0_dp
+                ep1a(1:m) = ep1(1:m) * tb%a
+                do j = 1, ns
+                    c = cols(j)
+                    tw = y(0, j)
+                    if (c == 0) tw = tw + 1.0_dp
+                    y(:, j) = ep(0:ms - 1) * y(:, j) + ep1a(0:ms - 1) * tw
+                    if (c > 0) y(c, j) = y(c, j) + em(c)
+                    if (c == 0) y(0, j) = -1.0_dp
+                end do
+                if (ir == 1 .and. .not. full) then
+                    ! Arms that have forgotten x0 leave the system.
+                    nkeep = 0
+                    do j = 1, ns
+                        if (ep(cols(j)) < NEGLIGIBLE) cycle
+                        nkeep = nkeep + 1
+                        cols(nkeep) = cols(j)
+                        y(:, nkeep) = y(:, j)
+                    end do
+                    ns = nkeep
+                end if
+            else
+                i = 0
+                do while (-len > 0)
+                    if (btest(-len, 0)) then
+                        ! Y <- Y + X (Y + I): E**p T - I with T = I + Y (the
+                        ! columns' updates independent, rows vectorised).
+                        t(:, 1:ns) = y(:, 1:ns)
+                        do j = 1, ns
+                            t(cols(j), j) = t(cols(j), j) + 1.0_dp
+                        end do
+                        do c = 0, m
+                            do j = 1, ns
+                                y(:, j) = y(:, j) + tb%xq(:, c, i) * t(c, j)
+                            end do
+                        end do
+                    end if
+                    len = -((-len) / 2)
+                    i = i + 1
+                end do
+            end if
+            s = s + abs(runs(ir))
+        end do
+    end subroutine pass_derivatives
+
+
+    !> Whether a step dl of the start state changes none of the listed
+    !> margins (sites csite, kinds ckind, margins cmarg, in site order) by
+    !> as much as the margin: the change of each is exact (the pass is
+    !> affine for its runs), dl carried run by run as the state's change:
+    !>   contact run from s: dv_k = e_k dx_k + (p_k - e_k) dx_w; the test
+    !>   at site s + j + 1 moves by sum_k w1_k e_k**j dv_k, the force at
+    !>   s + j by -sum_k G_k e_k**j dv_k (less eta_p/dt dx_w at j = 0);
+    !>   after it dx = (0, e**(len-1) dv);
+    !>   free run entered at dx: the test j sites on moves by the w row of
+    !>   E**j dx (the table wt, re-anchored every NTAB sites); after it
+    !>   dx = E**len dx.
+    pure logical function listed_sites_kept(tb, nrun, runs, ncrit, csite, ckind, cmarg, dl, &
+                                            gmax) result(kept)
+        type(speed_tables), intent(in) :: tb
+        integer, intent(in) :: nrun, runs(nrun), ncrit, csite(:), ckind(:)
+        real(dp), intent(in) :: cmarg(:), dl(0:tb%m), gmax
+        real(dp) :: dx(0:MAX_ARMS), da(0:MAX_ARMS), dum(0:MAX_ARMS), dv(MAX_ARMS), e(MAX_ARMS)
+        real(dp) :: ej(MAX_ARMS), change
+        integer :: ir, len, s, t, ic, i, j, anchor, m
+
+        m = tb%m
+        kept = .false.
+        e(1:m) = tb%epow(:, 1)
+        dx(0:m) = dl
+        ic = 1
+        s = 1
+        do ir = 1, nrun
+            len = runs(ir)
+            if (len > 0) then
+                t = s + len - 1
+                dv(1:m) = e(1:m) * dx(1:m) + (tb%p - e(1:m)) * dx(0)
+                if (ir == 1 .and. ic <= ncrit) then
+                    ! the first site's test: one free step from x0
+                    if (csite(ic) == 1 .and. ckind(ic) == CRIT_TEST) then
+                        change = tb%w1w * dx(0) + arm_sum(m, tb%w1, dx(1:m))
+                        if (.not. changes_less(change, cmarg(ic))) return
+                        ic = ic + 1
+                    end if
+                end if
+                do while (ic <= ncrit)
+                    i = csite(ic)
+                    if (i > t + 1) exit
+                    if (ckind(ic) == CRIT_TEST) then
+                        j = i - 1 - s
+                        call powers(tb, j, ej(1:m), dum(1:m))
+                        change = arm_sum(m, tb%w1 * ej(1:m), dv(1:m))
+                    else
+                        j = i - s
+                        call powers(tb, j, ej(1:m), dum(1:m))
+                        change = -arm_sum(m, tb%gk * ej(1:m), dv(1:m))
+                        if (j == 0) change = change - tb%eta_dt * dx(0)
+                    end if
+                    if (.not. changes_less(change, cmarg(ic))) return
+                    ic = ic + 1
+                end do
+                call powers(tb, len - 1, ej(1:m), dum(1:m))
+                dx(0) = 0.0_dp
+                dx(1:m) = ej(1:m) * dv(1:m)
+            else
+                t = s - len - 1
+                anchor = s - 1
+                da(0:m) = dx(0:m)
+                do while (ic <= ncrit)
+                    i = csite(ic)
+                    if (i > t + 1 .or. (i == t + 1 .and. ckind(ic) /= CRIT_TEST)) exit
+                    j = i - anchor
+                    do while (j > NTAB)
+                        call free_advance(tb, NTAB, da, dum)
+                        anchor = anchor + NTAB
+                        j = j - NTAB
+                    end do
+                    change = arm_sum(m + 1, tb%wt(j, :), da(0:m))
+                    if (.not. changes_less(change, cmarg(ic))) return
+                    ic = ic + 1
+                end do
+                call free_advance(tb, -len, dx, dum)
+            end if
+            s = s + abs(len)
+        end do
+        kept = .true.
+
+    contains
+
+        pure logical function changes_less(change, margin)
+            real(dp), intent(in) :: change, margin
+            changes_less = SAFETY * abs(change) + ROUNDING * gmax < margin
+        end function changes_less
+
+    end function listed_sites_kept
+
 
     !> The sum of a CHUNK-wide accumulator in a fixed order.
     pure real(dp) function fixed_sum(acc) result(total)
