@@ -88,8 +88,8 @@ module pyfric_prony
     use pyfric_kinds, only: dp
     use pyfric_prony_free, only: free_increment
     use pyfric_prony_runs, only: NTAB, CHUNK, MAX_ARMS, MAX_CLIP, MAX_CRIT, speed_tables, &
-                                 build_tables, lane_pass, arm_sum, pass_derivatives, &
-                                 listed_sites_kept
+                                 profile_tables, build_profile, build_tables, lane_pass, &
+                                 arm_sum, pass_derivatives, listed_sites_kept
     implicit none
     private
 
@@ -220,12 +220,11 @@ contains
     !> of the last pass.  Not periodic: one pass of undeformed material.
     !> With record, w, f per 4 dx and the contact flag of every visited
     !> site of the last pass, which then always starts at the fixed point.
-    subroutine solve_lane(tb, ws, n, zs, ss, s2c, zmin, zsort, csort, periodic, d, tot, passes, &
-                          record, wrec, frec, crec)
+    subroutine solve_lane(tb, pr, ws, periodic, d, tot, passes, record, wrec, frec, crec)
         type(speed_tables), intent(in) :: tb
+        type(profile_tables), intent(in) :: pr
         type(lane_workspace), intent(inout) :: ws
-        integer, intent(in) :: n
-        real(dp), intent(in) :: zs(:), ss(:), s2c(0:), zmin(:), zsort(:), csort(0:), d
+        real(dp), intent(in) :: d
         logical, intent(in) :: periodic, record
         real(dp), intent(out) :: tot(4)
         integer, intent(out) :: passes
@@ -240,11 +239,11 @@ contains
         logical :: ok
 
         m = tb%m
-        gmax = d - zs(n)
+        gmax = d - pr%zs(pr%n)
         x0(0:m) = 0.0_dp
         if (periodic .and. gmax > 0.0_dp) then
             x0(0) = gmax
-            call guess_arms(tb, n, zs, zsort, csort, d, x0(1:m))
+            call guess_arms(tb, pr, d, x0(1:m))
         end if
         tau = CRIT_REL * gmax
         passes = 0
@@ -254,13 +253,13 @@ contains
         ok = .true.
         do
             x(0:m) = x0(0:m)
-            call lane_pass(tb, n, zs, ss, s2c, zmin, d, tau, x(0:m), r(0:m), tot, nrun, ws%runs, &
-                           mg, mf, nclip, clip, ncrit, csite, ckind, cmarg, record, wrec, frec, crec)
+            call lane_pass(tb, pr, d, tau, x(0:m), r(0:m), tot, nrun, ws%runs, mg, mf, nclip, &
+                           clip, ncrit, csite, ckind, cmarg, record, wrec, frec, crec)
             passes = passes + 1
             if (.not. (periodic .and. gmax > 0.0_dp)) return
             if (.not. same_sets()) then
                 ! A new contact set: the pass map of this one.
-                call pass_derivatives(tb, ss, nrun, ws%runs(1:nrun), max(nclip, 0), clip, &
+                call pass_derivatives(tb, pr%ss, nrun, ws%runs(1:nrun), max(nclip, 0), clip, &
                                       ws%runs(nrun) < 0, ns, cols(1:m + 1), ws%y, &
                                       gtot(:, 0:m), ws%t)
                 do i = 1, ns
@@ -336,14 +335,15 @@ contains
     !> the rest of its memory at U.  A guess only: the Newton steps do not
     !> depend on it, their number does (measured on the benchmark grid:
     !> 2.9 passes per case from the mean interference, 2.2 from this).
-    pure subroutine guess_arms(tb, n, zs, zsort, csort, d, u)
+    pure subroutine guess_arms(tb, pr, d, u)
         type(speed_tables), intent(in) :: tb
-        integer, intent(in) :: n
-        real(dp), intent(in) :: zs(:), zsort(:), csort(0:), d
+        type(profile_tables), intent(in) :: pr
+        real(dp), intent(in) :: d
         real(dp), intent(out) :: u(tb%m)
         real(dp) :: rho, plateau, w0, w1, acc(MAX_ARMS), acb(MAX_ARMS)
-        integer :: lo, hi, k, j, jm, m
+        integer :: lo, hi, k, j, jm, m, n
 
+        n = pr%n
         rho = tb%rho
         ! smallest k with rho U_k >= g_(k+1), U_k = S_k/(n - (n-k) rho),
         ! S_k = sum of the k largest interferences
@@ -351,7 +351,7 @@ contains
         hi = n
         do while (lo < hi)
             k = (lo + hi) / 2
-            if (rho * plateau_u(k) >= d - zsort(k + 1)) then
+            if (rho * plateau_u(k) >= d - pr%zsort(k + 1)) then
                 hi = k
             else
                 lo = k + 1
@@ -363,8 +363,8 @@ contains
         acc(1:m) = 0.0_dp
         acb(1:m) = 0.0_dp
         do j = 0, jm - 1
-            w0 = max(d - zs(n - j), plateau)
-            w1 = max(d - zs(n - j - 1), plateau)
+            w0 = max(d - pr%zs(n - j), plateau)
+            w1 = max(d - pr%zs(n - j - 1), plateau)
             if (mod(j, 2) == 0) then
                 acc(1:m) = acc(1:m) + tb%epow(:, j) * (tb%a * w1 + tb%q * w0)
             else
@@ -378,9 +378,9 @@ contains
         pure real(dp) function plateau_u(kk)
             integer, intent(in) :: kk
             if (kk >= n) then
-                plateau_u = (n * d - csort(n)) / n
+                plateau_u = (n * d - pr%csort(n)) / n
             else
-                plateau_u = (kk * d - csort(kk)) / (n - (n - kk) * rho)
+                plateau_u = (kk * d - pr%csort(kk)) / (n - (n - kk) * rho)
             end if
         end function plateau_u
 
@@ -390,31 +390,6 @@ contains
     ! ------------------------------------------------------------------
     ! Profile order and the drivers
     ! ------------------------------------------------------------------
-
-    !> Visiting order and forward slopes, the conventions of the Kelvin
-    !> chain (docs/model.md section 3): periodic profiles are visited
-    !> i0-1, ..., 1, n, ..., i0 with i0 the deepest site (smallest z0,
-    !> first on ties), slopes (z0(i+1) - z0(i))/dx with z0(n+1) = z0(1);
-    !> single asperities n, ..., 1 with the last slope repeated.
-    pure subroutine visiting_order(n, z0, dx, periodic, order, slope)
-        integer, intent(in) :: n
-        real(dp), intent(in) :: z0(n), dx
-        logical, intent(in) :: periodic
-        integer, intent(out) :: order(n)
-        real(dp), intent(out) :: slope(n)
-        integer :: i, i0
-
-        slope(1:n - 1) = (z0(2:n) - z0(1:n - 1)) / dx
-        if (periodic) then
-            slope(n) = (z0(1) - z0(n)) / dx
-            i0 = minloc(z0, dim=1)
-        else
-            slope(n) = slope(n - 1)
-            i0 = n + 1
-        end if
-        order(1:i0 - 1) = [(i, i = i0 - 1, 1, -1)]
-        order(i0:n) = [(i, i = n, i0, -1)]
-    end subroutine visiting_order
 
     !> Status 1 for bad sizes, 2 for a bad material, spacing or speed,
     !> else 0.
@@ -438,46 +413,6 @@ contains
         end if
     end function check_args
 
-    !> a sorted in increasing order (heapsort).
-    pure subroutine heap_sort(n, a)
-        integer, intent(in) :: n
-        real(dp), intent(inout) :: a(n)
-        real(dp) :: t
-        integer :: i, last
-
-        do i = n / 2, 1, -1
-            call sift_down(n, a, i, n)
-        end do
-        do last = n, 2, -1
-            t = a(1)
-            a(1) = a(last)
-            a(last) = t
-            call sift_down(n, a, 1, last - 1)
-        end do
-    end subroutine heap_sort
-
-    !> Restore the max-heap a(first:last) below its root first.
-    pure subroutine sift_down(n, a, first, last)
-        integer, intent(in) :: n, first, last
-        real(dp), intent(inout) :: a(n)
-        integer :: root, child
-        real(dp) :: t
-
-        root = first
-        do
-            child = 2 * root
-            if (child > last) exit
-            if (child < last) then
-                if (a(child + 1) > a(child)) child = child + 1
-            end if
-            if (.not. a(child) > a(root)) exit
-            t = a(root)
-            a(root) = a(child)
-            a(child) = t
-            root = child
-        end do
-    end subroutine sift_down
-
     !> The arms in decreasing rate (increasing tau, stable): the order of
     !> the tables (pyfric_prony_runs.f90).
     pure subroutine arm_order(m, tau, perm)
@@ -499,44 +434,6 @@ contains
         end do
     end subroutine arm_order
 
-    !> The profile and its forward slopes in visiting order, padded by
-    !> CHUNK sites (the last height repeated, slope 0) for the runs'
-    !> scans, the prefix sums of the slopes' squares, the profile's least
-    !> height over every window of CHUNK sites, and the sorted profile
-    !> with its prefix sums.
-    pure subroutine ordered_profile(n, z0, dx, periodic, order, zs, ss, s2c, zmin, zsort, csort)
-        integer, intent(in) :: n
-        real(dp), intent(in) :: z0(n), dx
-        logical, intent(in) :: periodic
-        integer, intent(out) :: order(n)
-        real(dp), intent(out) :: zs(n + CHUNK), ss(n + CHUNK), s2c(0:n), zmin(n + CHUNK)
-        real(dp), intent(out) :: zsort(n), csort(0:n)
-        real(dp) :: slope(n)
-        integer :: i, w
-
-        call visiting_order(n, z0, dx, periodic, order, slope)
-        zs(1:n) = z0(order)
-        ss(1:n) = slope(order)
-        zs(n + 1:) = zs(n)
-        ss(n + 1:) = 0.0_dp
-        ! zmin(i) = min(zs(i:i+CHUNK-1)) by doubling windows (past the end
-        ! the padding zs(n) counts).
-        zmin = zs
-        w = 1
-        do while (w < CHUNK)
-            zmin(1:n + CHUNK - w) = min(zmin(1:n + CHUNK - w), zmin(1 + w:n + CHUNK))
-            w = 2 * w
-        end do
-        s2c(0) = 0.0_dp
-        csort(0) = 0.0_dp
-        zsort = z0
-        call heap_sort(n, zsort)
-        do i = 1, n
-            s2c(i) = s2c(i - 1) + ss(i) * ss(i)
-            csort(i) = csort(i - 1) + zsort(i)
-        end do
-    end subroutine ordered_profile
-
     !> Steady states for the grid d(nd) x v(nv) on one profile (the
     !> computation behind pyfric._kernels.prony_grid, whose comment
     !> describes the arguments).  Totals per case: fn = sum f (N), fxs =
@@ -550,10 +447,10 @@ contains
         real(dp), intent(out) :: fn(nd, nv), fxs(nd, nv), nc(nd, nv), s2(nd, nv)
         integer, intent(out) :: passes(nd, nv), status
         type(speed_tables) :: tb
+        type(profile_tables) :: pr
         type(lane_workspace) :: ws
-        real(dp) :: zs(n + CHUNK), ss(n + CHUNK), s2c(0:n), zsort(n), csort(0:n), tot(4), wdum(1), fdum(1)
-        real(dp) :: zmin(n + CHUNK)
-        integer :: order(n), perm(m), cdum(1), i, j
+        real(dp) :: tot(4), wdum(1), fdum(1)
+        integer :: perm(m), cdum(1), i, j
 
         fn = 0.0_dp
         fxs = 0.0_dp
@@ -564,14 +461,14 @@ contains
         if (status /= 0) return
         if (ieee_support_underflow_control(dx)) &
             call ieee_set_underflow_mode(gradual=.false.)
-        call ordered_profile(n, z0, dx, periodic, order, zs, ss, s2c, zmin, zsort, csort)
+        call build_profile(n, z0, dx, periodic, pr)
         call arm_order(m, tau, perm)
         do j = 1, nv
-            call build_tables(m, ginf, gk(perm), tau(perm), eta_p, v(j), dx, n, zs(1:n), ss(1:n), tb)
+            call build_tables(m, ginf, gk(perm), tau(perm), eta_p, v(j), dx, pr, tb)
             if (j == 1) call new_workspace(tb, ws)
             do i = 1, nd
-                call solve_lane(tb, ws, n, zs, ss, s2c, zmin, zsort, csort, periodic, d(i), tot, &
-                                passes(i, j), .false., wdum, fdum, cdum)
+                call solve_lane(tb, pr, ws, periodic, d(i), tot, passes(i, j), .false., wdum, &
+                                fdum, cdum)
                 fn(i, j) = 4.0_dp * dx * tot(1)
                 fxs(i, j) = 4.0_dp * dx * tot(2)
                 nc(i, j) = tot(3)
@@ -592,10 +489,10 @@ contains
         real(dp), intent(out) :: w(n), f(n)
         integer, intent(out) :: contact(n), passes, status
         type(speed_tables) :: tb
+        type(profile_tables) :: pr
         type(lane_workspace) :: work
-        real(dp) :: zs(n + CHUNK), ss(n + CHUNK), s2c(0:n), zsort(n), csort(0:n), ws(n), fs(n), tot(4)
-        real(dp) :: zmin(n + CHUNK)
-        integer :: order(n), perm(m), cs(n)
+        real(dp) :: ws(n), fs(n), tot(4)
+        integer :: perm(m), cs(n)
 
         w = 0.0_dp
         f = 0.0_dp
@@ -605,19 +502,18 @@ contains
         if (status /= 0) return
         if (ieee_support_underflow_control(dx)) &
             call ieee_set_underflow_mode(gradual=.false.)
-        call ordered_profile(n, z0, dx, periodic, order, zs, ss, s2c, zmin, zsort, csort)
+        call build_profile(n, z0, dx, periodic, pr)
         call arm_order(m, tau, perm)
-        call build_tables(m, ginf, gk(perm), tau(perm), eta_p, v, dx, n, zs(1:n), ss(1:n), tb)
+        call build_tables(m, ginf, gk(perm), tau(perm), eta_p, v, dx, pr, tb)
         ws = 0.0_dp
         fs = 0.0_dp
         cs = 0
         call new_workspace(tb, work)
-        call solve_lane(tb, work, n, zs, ss, s2c, zmin, zsort, csort, periodic, d, tot, passes, .true., &
-                        ws, fs, cs)
+        call solve_lane(tb, pr, work, periodic, d, tot, passes, .true., ws, fs, cs)
         if (passes < 0) status = 3
-        w(order) = ws
-        f(order) = 4.0_dp * dx * fs
-        contact(order) = cs
+        w(pr%order) = ws
+        f(pr%order) = 4.0_dp * dx * fs
+        contact(pr%order) = cs
     end subroutine prony_steady_profile
 
     !> E - I of the free step over dt (the computation behind
@@ -648,11 +544,11 @@ contains
         real(dp), intent(out) :: r(0:m), y(0:m, 0:m)
         integer, intent(out) :: runs(n + 1), status
         type(speed_tables) :: tb
-        real(dp) :: zs(n + CHUNK), ss(n + CHUNK), s2c(0:n), zsort(n), csort(0:n), tot(4), wdum(1), fdum(1)
-        real(dp) :: zmin(n + CHUNK), mg, mf
+        type(profile_tables) :: pr
+        real(dp) :: tot(4), wdum(1), fdum(1), mg, mf
         real(dp) :: x(0:m), rs(0:m), ys(0:8 * ((m + 8) / 8) - 1, 0:m), gtot(2, 0:m)
         real(dp) :: ts(0:8 * ((m + 8) / 8) - 1, 0:m)
-        integer :: order(n), perm(m), sidx(0:m), cols(m + 1), cdum(1), clip(MAX_CLIP)
+        integer :: perm(m), sidx(0:m), cols(m + 1), cdum(1), clip(MAX_CLIP)
         integer :: nrun, nclip, ns, ncrit, csite(MAX_CRIT), ckind(MAX_CRIT)
         real(dp) :: cmarg(MAX_CRIT)
 
@@ -661,17 +557,17 @@ contains
         runs = 0
         status = check_args(n, 1, m, dx, ginf, gk, tau, eta_p, .true., 1, [v])
         if (status /= 0) return
-        call ordered_profile(n, z0, dx, .true., order, zs, ss, s2c, zmin, zsort, csort)
+        call build_profile(n, z0, dx, .true., pr)
         call arm_order(m, tau, perm)
-        call build_tables(m, ginf, gk(perm), tau(perm), eta_p, v, dx, n, zs(1:n), ss(1:n), tb)
+        call build_tables(m, ginf, gk(perm), tau(perm), eta_p, v, dx, pr, tb)
         ! state index of the tables -> caller's index
         sidx(0) = 0
         sidx(1:m) = perm
         x = x0(sidx)
-        call lane_pass(tb, n, zs, ss, s2c, zmin, d, 0.0_dp, x, rs, tot, nrun, runs(2:), mg, mf, &
-                       nclip, clip, ncrit, csite, ckind, cmarg, .false., wdum, fdum, cdum)
+        call lane_pass(tb, pr, d, 0.0_dp, x, rs, tot, nrun, runs(2:), mg, mf, nclip, clip, &
+                       ncrit, csite, ckind, cmarg, .false., wdum, fdum, cdum)
         runs(1) = nrun
-        call pass_derivatives(tb, ss, nrun, runs(2:nrun + 1), max(nclip, 0), clip, .true., &
+        call pass_derivatives(tb, pr%ss, nrun, runs(2:nrun + 1), max(nclip, 0), clip, .true., &
                               ns, cols, ys, gtot, ts)
         r(sidx) = rs
         y(sidx, sidx) = ys(0:m, :)

@@ -46,7 +46,8 @@ module pyfric_prony_runs
     implicit none
     private
 
-    public :: NTAB, CHUNK, MAX_ARMS, MAX_STATE, MAX_CLIP, MAX_CRIT, CRIT_TEST, CRIT_FORCE, speed_tables, build_tables, lane_pass
+    public :: profile_tables, build_profile, speed_tables, build_tables, lane_pass
+    public :: NTAB, CHUNK, MAX_ARMS, MAX_STATE, MAX_CLIP, MAX_CRIT, CRIT_TEST, CRIT_FORCE
     public :: NEGLIGIBLE, arm_sum, pass_derivatives, listed_sites_kept
 
     ! Steps covered by one table (e_k**j, the w row of E**j): a longer
@@ -59,6 +60,9 @@ module pyfric_prony_runs
     ! its totals; a pass with more gives up that shortcut (they are rare:
     ! measured 123 of 617284 contact sites on the benchmark grid).
     integer, parameter :: MAX_CLIP = 64
+    ! Free runs shorter than this are one tabulated piece E**len - I; a
+    ! longer one adds the binary powers of its multiple of SHORT.
+    integer, parameter :: SHORT = 32
     ! Chunks of the free search within one table (j = 2, 2 + CHUNK, ...).
     integer, parameter :: NBLOCK = (NTAB + CHUNK - 2) / CHUNK
     ! Sites of small margin a pass lists (kind CRIT_TEST: the contact
@@ -82,6 +86,19 @@ module pyfric_prony_runs
     ! Positions within a chunk.
     integer, parameter :: IOTA(CHUNK) = [(iota_i, iota_i = 1, CHUNK)]
 
+    !> The profile in visiting order and sums over it (build_profile).
+    type :: profile_tables
+        integer :: n = 0
+        integer, allocatable :: order(:)            ! visiting order (n)
+        real(dp), allocatable :: zs(:), ss(:)       ! heights, forward slopes, padded (n + CHUNK)
+        real(dp), allocatable :: zmin(:)            ! least zs over zs(i:i+CHUNK-1) (n + CHUNK)
+        real(dp), allocatable :: s2c(:)             ! prefix sums of ss**2 (0:n)
+        real(dp), allocatable :: zsort(:), csort(:) ! heights in increasing order (n), prefix sums (0:n)
+        ! compensated prefix sums (prefix_sums) of zs, zs*ss, ss and
+        ! (zs_i-1 - zs_i)*ss, (2, 0:n)
+        real(dp), allocatable :: pz(:, :), pzs(:, :), pss(:, :), pdzs(:, :)
+    end type profile_tables
+
     !> Everything a pass (and its derivatives) needs that depends on the
     !> material, the speed and the profile only.  State index 0 is w, 1..m the arms, which are in
     !> decreasing rate dt/tau_k (the drivers sort them), so that the arms
@@ -101,18 +118,24 @@ module pyfric_prony_runs
         real(dp), allocatable :: rate(:)      ! dt/tau_k (m)
         real(dp), allocatable :: em1(:), q(:), a(:), p(:)   ! contact factors (m)
         real(dp), allocatable :: w1(:)        ! arms' part of the w row of E (m)
-        real(dp), allocatable :: epow(:, :)   ! e_k**j, (m, 0:NTAB)
+        real(dp), allocatable :: epow(:, :)   ! e_k**j, (m, 0:NTAB + CHUNK)
         real(dp), allocatable :: em1pow(:, :) ! e_k**j - 1, (m, 0:NTAB)
         real(dp), allocatable :: te(:, :)     ! e_k**j, (0:NTAB + CHUNK, m)
         integer, allocatable :: kfirst(:)     ! first arm with e_k**j >= NEGLIGIBLE, (0:NTAB)
         real(dp), allocatable :: xp(:, :, :)  ! E**(2**i) - I, (0:m, 0:m, 0:nb-1)
-        real(dp), allocatable :: xq(:, :, :)  ! the same with rows padded by 0, (0:ms-1, 0:m, 0:nb-1)
+        real(dp), allocatable :: xq(:, :, :)  ! free pieces, rows padded by 0, (0:ms-1, 0:m, nq):
+                                              ! E**q - I (q < SHORT), E**(SHORT 2**i) - I (q = SHORT + i)
+        integer :: nq = 0                     ! pieces
         real(dp), allocatable :: wt(:, :)     ! w row of E**j, (NTAB + CHUNK, 0:m), 0 beyond NTAB
         real(dp), allocatable :: wtmin(:, :)  ! its least over each block of the free search, >= 0, (NBLOCK, 0:m)
+        ! the arms' profile tables (m x n each, written once per speed: their
+        ! cost is memory traffic, so they are not padded)
         real(dp), allocatable :: zk(:, :)     ! Z, (m, n)
         real(dp), allocatable :: cz(:, :)     ! prefix sums of Z, (m, 0:n)
         real(dp), allocatable :: rk(:, :)     ! slopes filtered backwards, (m, n + 1)
         real(dp), allocatable :: fz(:), wz(:) ! FZ, WZ (n + CHUNK, zero beyond n)
+        real(dp), allocatable :: bsmin(:), asmin(:)   ! the contact chunks' bounds (n + CHUNK)
+        real(dp), allocatable :: pf(:, :), pfs(:, :)  ! prefix sums of FZ, FZ*slope (2, 0:n)
     end type speed_tables
 
 contains
@@ -157,14 +180,18 @@ contains
     !> and the dashpot relaxed within the step) on the profile zs (n sites
     !> in visiting order).  Arms in decreasing rate (equivalently,
     !> increasing tau_k), distinct.
-    pure subroutine build_tables(m, ginf, gk, tau, eta_p, v, dx, n, zs, ss, tb)
-        integer, intent(in) :: m, n
-        real(dp), intent(in) :: ginf, gk(m), tau(m), eta_p, v, dx, zs(n), ss(n)
+    pure subroutine build_tables(m, ginf, gk, tau, eta_p, v, dx, pr, tb)
+        integer, intent(in) :: m
+        real(dp), intent(in) :: ginf, gk(m), tau(m), eta_p, v, dx
+        type(profile_tables), intent(in) :: pr
         type(speed_tables), intent(inout) :: tb
         integer, parameter :: ZBLOCK = 64
-        real(dp) :: dt, dz, c(MAX_ARMS), zb(ZBLOCK, MAX_ARMS)
-        integer :: i, j, k, i0, nbk
+        real(dp) :: dt, dz, c(MAX_STATE), pp(MAX_STATE), zb(ZBLOCK, MAX_ARMS), row(0:MAX_ARMS)
+        real(dp) :: zc(MAX_STATE), cc(MAX_STATE)
+        real(dp) :: x1t(0:MAX_ARMS, 0:MAX_ARMS)
+        integer :: i, j, k, i0, nbk, mp, n, w
 
+        n = pr%n
         tb%m = m
         tb%n = n
         tb%ms = 8 * ((m + 8) / 8)
@@ -173,20 +200,23 @@ contains
         do while (2**tb%nb <= n .and. tb%nb < 30)
             tb%nb = tb%nb + 1
         end do
+        tb%nq = SHORT - 1 + max(tb%nb - 5, 1)
         ! The arrays of the previous speed are reused when their sizes fit
         ! (the large ones are m x n: fresh pages for every speed cost more
         ! than filling them).
         if (allocated(tb%zk)) then
-            if (size(tb%zk, 1) /= m .or. size(tb%zk, 2) /= n .or. size(tb%xp, 3) /= tb%nb) &
+            if (size(tb%gk) /= m .or. size(tb%zk, 2) /= n .or. size(tb%xp, 3) /= tb%nb &
+                .or. size(tb%xq, 3) /= tb%nq) &
                 call release_tables(tb)
         end if
         if (.not. allocated(tb%zk)) then
             allocate(tb%gk(m), tb%rate(m), tb%em1(m), tb%q(m), tb%a(m), tb%p(m), tb%w1(m))
-            allocate(tb%epow(m, 0:NTAB), tb%em1pow(m, 0:NTAB), tb%te(0:NTAB + CHUNK, m))
+            allocate(tb%epow(m, 0:NTAB + CHUNK), tb%em1pow(m, 0:NTAB), tb%te(0:NTAB + CHUNK, m))
             allocate(tb%kfirst(0:NTAB), tb%xp(0:m, 0:m, 0:tb%nb - 1), tb%wt(NTAB + CHUNK, 0:m))
-            allocate(tb%xq(0:tb%ms - 1, 0:m, 0:tb%nb - 1), tb%wtmin(NBLOCK, 0:m))
+            allocate(tb%xq(0:tb%ms - 1, 0:m, tb%nq), tb%wtmin(NBLOCK, 0:m))
             allocate(tb%zk(m, n), tb%cz(m, 0:n), tb%fz(n + CHUNK), tb%wz(n + CHUNK))
-            allocate(tb%rk(m, n + 1))
+            allocate(tb%rk(m, n + 1), tb%bsmin(n + CHUNK), tb%asmin(n + CHUNK))
+            allocate(tb%pf(2, 0:n), tb%pfs(2, 0:n))
         end if
         tb%gk = gk
         if (v > 0.0_dp) then
@@ -222,10 +252,10 @@ contains
             tb%em1pow(:, j) = tb%em1pow(:, j - 1) + tb%epow(:, j - 1) * tb%em1
             tb%epow(:, j) = tb%epow(:, j - 1) * (1.0_dp + tb%em1)
         end do
-        tb%te(0:NTAB, :) = transpose(tb%epow)
         do j = NTAB + 1, NTAB + CHUNK
-            tb%te(j, :) = tb%te(j - 1, :) * (1.0_dp + tb%em1)
+            tb%epow(:, j) = tb%epow(:, j - 1) * (1.0_dp + tb%em1)
         end do
+        tb%te = transpose(tb%epow)
         do j = 0, NTAB
             k = 1
             do while (k <= m)
@@ -240,14 +270,41 @@ contains
             tb%xp(:, :, i) = 2.0_dp * tb%xp(:, :, i - 1) &
                 + matmul(tb%xp(:, :, i - 1), tb%xp(:, :, i - 1))
         end do
+        ! E**(q+1) - I = (E**q - I) + (E - I) + (E - I)(E**q - I): rows keep
+        ! their relative accuracy as in the squarings.
         tb%xq = 0.0_dp
-        tb%xq(0:m, :, :) = tb%xp
-        ! w row of E**j, j = 1..NTAB: (E**(j+1))_w = (E**j)_w (I + X1).
-        tb%wt(1, :) = tb%xp(0, :, 0)
-        tb%wt(1, 0) = tb%wt(1, 0) + 1.0_dp
-        do j = 1, NTAB - 1
-            tb%wt(j + 1, :) = tb%wt(j, :) + matmul(tb%wt(j, :), tb%xp(:, :, 0))
+        tb%xq(0:m, :, 1) = tb%xp(:, :, 0)
+        do i = 2, SHORT - 1
+            tb%xq(0:m, :, i) = tb%xq(0:m, :, i - 1) + tb%xp(:, :, 0)
+            do j = 0, m
+                do k = 0, m
+                    tb%xq(0:m, j, i) = tb%xq(0:m, j, i) + tb%xp(:, k, 0) * tb%xq(k, j, i - 1)
+                end do
+            end do
         end do
+        do i = SHORT, tb%nq
+            if (i - SHORT + 5 <= tb%nb - 1) tb%xq(0:m, :, i) = tb%xp(:, :, i - SHORT + 5)
+        end do
+        ! w row of E**j: the pieces' w rows below SHORT, then
+        ! (E**(j+1))_w = (E**j)_w (I + X1).
+        do j = 1, SHORT - 1
+            tb%wt(j, :) = tb%xq(0, :, j)
+            tb%wt(j, 0) = tb%wt(j, 0) + 1.0_dp
+        end do
+        x1t(0:m, 0:m) = transpose(tb%xp(:, :, 0))
+        do j = SHORT - 1, NTAB - 1
+            row(0:m) = tb%wt(j, :)
+            do k = 0, m
+                row(0:m) = row(0:m) + tb%wt(j, k) * x1t(0:m, k)
+            end do
+            tb%wt(j + 1, :) = row(0:m)
+        end do
+        tb%w1w = tb%wt(1, 0)
+        tb%w1 = tb%wt(1, 1:m)
+        tb%c1 = tb%w1w + sum(tb%w1)
+        ! df = -eta_p/dt dw_old - sum_k G_k dv_k with |dv_k| <= (e_k + |p_k -
+        ! e_k|) |dx| (pyfric_prony.f90, solve_lane)
+        tb%kf = tb%eta_dt + sum(tb%gk * ((1.0_dp + tb%em1) + abs(tb%p - (1.0_dp + tb%em1))))
         tb%rho = sum(tb%wt(NTAB, :))
         tb%wt(NTAB + 1:, :) = 0.0_dp
         ! the free search's blocks are j = 2 + CHUNK (b - 1) ... (lane_pass)
@@ -265,22 +322,27 @@ contains
         ! its force and free-compression sums (the module comment).
         ! In blocks of ZBLOCK sites: the recursion vectorised over the arms,
         ! then FZ and WZ vectorised over the block's sites (arms in order).
+        mp = m
         c(1:m) = 1.0_dp + tb%em1
+        pp(1:m) = tb%p
         tb%cz(:, 0) = 0.0_dp
+        zc(1:mp) = 0.0_dp
+        cc(1:mp) = 0.0_dp
         do i0 = 1, n, ZBLOCK
             nbk = min(ZBLOCK, n - i0 + 1)
             do i = i0, i0 + nbk - 1
-                if (i == 1) then
-                    tb%zk(:, 1) = 0.0_dp
-                else
-                    dz = zs(i - 1) - zs(i)
-                    do k = 1, m
-                        tb%zk(k, i) = c(k) * tb%zk(k, i - 1) - tb%p(k) * dz
-                    end do
-                end if
+                ! (explicit loops: column assignments within one array
+                ! would get a temporary)
+                dz = 0.0_dp
+                if (i > 1) dz = pr%zs(i - 1) - pr%zs(i)
+                do k = 1, mp
+                    zc(k) = c(k) * zc(k) - pp(k) * dz
+                    cc(k) = cc(k) + zc(k)
+                    tb%zk(k, i) = zc(k)
+                    tb%cz(k, i) = cc(k)
+                end do
                 do k = 1, m
-                    tb%cz(k, i) = tb%cz(k, i - 1) + tb%zk(k, i)
-                    zb(i - i0 + 1, k) = tb%zk(k, i)
+                    zb(i - i0 + 1, k) = zc(k)
                 end do
             end do
             tb%fz(i0:i0 + nbk - 1) = 0.0_dp
@@ -293,13 +355,36 @@ contains
         tb%fz(n + 1:) = 0.0_dp
         tb%wz(n + 1:) = 0.0_dp
         ! R_k,i = sum_{i' >= i} e_k**(i'-i) slope_i': the slope sums of the
-        ! totals' derivatives over a contact run (pyfric_prony.f90).
+        ! totals' derivatives over a contact run (pass_derivatives).
+        zc(1:mp) = 0.0_dp
         tb%rk(:, n + 1) = 0.0_dp
         do i = n, 1, -1
-            do k = 1, m
-                tb%rk(k, i) = ss(i) + c(k) * tb%rk(k, i + 1)
+            do k = 1, mp
+                zc(k) = pr%ss(i) + c(k) * zc(k)
+                tb%rk(k, i) = zc(k)
             end do
         end do
+        ! The contact chunks' bounds (lane_pass): the parts of a site's
+        ! test margin and force that do not depend on d or the run,
+        !   marg_i = (1 - c1) d + bs_i - W,  f_i = G_inf d + as_i - F,
+        ! least over every window of CHUNK sites (+huge past the end), and
+        ! the compensated prefix sums of FZ and FZ*slope.
+        tb%bsmin(1) = huge(1.0_dp)
+        tb%asmin(1) = huge(1.0_dp)
+        do i = 2, n
+            tb%bsmin(i) = tb%c1 * pr%zs(i - 1) - pr%zs(i) - tb%wz(i - 1)
+            tb%asmin(i) = -ginf * pr%zs(i) + tb%eta_dt * (pr%zs(i - 1) - pr%zs(i)) - tb%fz(i)
+        end do
+        tb%bsmin(n + 1:) = huge(1.0_dp)
+        tb%asmin(n + 1:) = huge(1.0_dp)
+        w = 1
+        do while (w < CHUNK)
+            tb%bsmin(1:n + CHUNK - w) = min(tb%bsmin(1:n + CHUNK - w), tb%bsmin(1 + w:n + CHUNK))
+            tb%asmin(1:n + CHUNK - w) = min(tb%asmin(1:n + CHUNK - w), tb%asmin(1 + w:n + CHUNK))
+            w = 2 * w
+        end do
+        call prefix_sums(n, tb%fz(1:n), tb%pf)
+        call prefix_sums(n, tb%fz(1:n) * pr%ss(1:n), tb%pfs)
     end subroutine build_tables
 
     !> Deallocate every table of tb.
@@ -307,10 +392,36 @@ contains
         type(speed_tables), intent(inout) :: tb
 
         deallocate(tb%gk, tb%rate, tb%em1, tb%q, tb%a, tb%p, tb%w1, tb%epow, tb%em1pow, &
-                   tb%te, tb%kfirst, tb%xp, tb%xq, tb%wt, tb%wtmin, tb%zk, tb%cz, tb%rk, tb%fz, tb%wz)
+                   tb%te, tb%kfirst, tb%xp, tb%xq, tb%wt, tb%wtmin, tb%zk, tb%cz, tb%rk, tb%fz, tb%wz, &
+                   tb%bsmin, tb%asmin, tb%pf, tb%pfs)
     end subroutine release_tables
 
-    !> x <- E**nsteps x with E**nsteps - I applied as binary powers, the
+    !> The pieces of E**len: E**len - I = product of (I + xq(:, :, q)) - I
+    !> over q = list(1:np) (SHORT = 32: the low bits as one tabulated
+    !> piece, the rest as binary powers of E**SHORT).
+    pure subroutine free_pieces(len, np, list)
+        integer, intent(in) :: len
+        integer, intent(out) :: np, list(:)
+        integer :: hi, i
+
+        np = 0
+        if (mod(len, SHORT) > 0) then
+            np = 1
+            list(1) = mod(len, SHORT)
+        end if
+        hi = len / SHORT
+        i = 0
+        do while (hi > 0)
+            if (btest(hi, 0)) then
+                np = np + 1
+                list(np) = SHORT + i
+            end if
+            hi = hi / 2
+            i = i + 1
+        end do
+    end subroutine free_pieces
+
+    !> x <- E**nsteps x, applied as its pieces (free_pieces), the
     !> increments added to r as well (the residual stays a sum of
     !> increments).
     pure subroutine free_advance(tb, nsteps, x, r)
@@ -318,30 +429,26 @@ contains
         integer, intent(in) :: nsteps
         real(dp), intent(inout) :: x(0:tb%m), r(0:tb%m)
         real(dp) :: xs(0:MAX_STATE - 1), dxs(0:MAX_STATE - 1), acs(0:MAX_STATE - 1)
-        integer :: i, left, c, m, ms
+        integer :: list(40), np, ip, i, c, m, ms
 
         m = tb%m
         ms = tb%ms
         xs(0:ms - 1) = 0.0_dp
         xs(0:m) = x
-        left = nsteps
-        i = 0
-        do while (left > 0)
-            if (btest(left, 0)) then
-                ! Rows vectorised (padded to full vectors), two sums.
-                dxs(0:ms - 1) = tb%xq(:, 0, i) * xs(0)
-                acs(0:ms - 1) = 0.0_dp
-                do c = 1, m - 1, 2
-                    dxs(0:ms - 1) = dxs(0:ms - 1) + tb%xq(:, c, i) * xs(c)
-                    acs(0:ms - 1) = acs(0:ms - 1) + tb%xq(:, c + 1, i) * xs(c + 1)
-                end do
-                if (mod(m, 2) == 1) dxs(0:ms - 1) = dxs(0:ms - 1) + tb%xq(:, m, i) * xs(m)
-                dxs(0:ms - 1) = dxs(0:ms - 1) + acs(0:ms - 1)
-                xs(0:ms - 1) = xs(0:ms - 1) + dxs(0:ms - 1)
-                r = r + dxs(0:m)
-            end if
-            left = left / 2
-            i = i + 1
+        call free_pieces(nsteps, np, list)
+        do ip = 1, np
+            i = list(ip)
+            ! Rows vectorised (padded to full vectors), two sums.
+            dxs(0:ms - 1) = tb%xq(:, 0, i) * xs(0)
+            acs(0:ms - 1) = 0.0_dp
+            do c = 1, m - 1, 2
+                dxs(0:ms - 1) = dxs(0:ms - 1) + tb%xq(:, c, i) * xs(c)
+                acs(0:ms - 1) = acs(0:ms - 1) + tb%xq(:, c + 1, i) * xs(c + 1)
+            end do
+            if (mod(m, 2) == 1) dxs(0:ms - 1) = dxs(0:ms - 1) + tb%xq(:, m, i) * xs(m)
+            dxs(0:ms - 1) = dxs(0:ms - 1) + acs(0:ms - 1)
+            xs(0:ms - 1) = xs(0:ms - 1) + dxs(0:ms - 1)
+            r = r + dxs(0:m)
         end do
         x = xs(0:m)
     end subroutine free_advance
@@ -363,10 +470,8 @@ contains
         runs(nrun) = len
     end subroutine add_run
 
-    !> One pass of one lane at indentation d over the profile zs (slopes
-    !> ss, both in visiting order, n sites followed by CHUNK sites of
-    !> padding; s2c the prefix sums of ss**2, zmin(i) the least of
-    !> zs(i:i+CHUNK-1)), starting from the state x = (w, u) after the last site.
+    !> One pass of one lane at indentation d over the profile pr, starting
+    !> from the state x = (w, u) after its last site.
     !> Returns the state at the end in x, the residual r = x_end - x_start
     !> as a sum of increments, the totals tot = (sum f, sum f*slope,
     !> contact sites, sum slope**2 over them) with f per 4 dx (Pa m), the
@@ -378,11 +483,11 @@ contains
     !> clip, Pa m): site, kind and margin (ncrit = -1 when more than
     !> MAX_CRIT); every other margin is at least tau (kf tau).  With
     !> record: w, f and the contact flag of every site.
-    subroutine lane_pass(tb, n, zs, ss, s2c, zmin, d, tau, x, r, tot, nrun, runs, mg, mf, &
-                         nclip, clip, ncrit, csite, ckind, cmarg, record, wrec, frec, crec)
+    subroutine lane_pass(tb, pr, d, tau, x, r, tot, nrun, runs, mg, mf, nclip, clip, ncrit, &
+                         csite, ckind, cmarg, record, wrec, frec, crec)
         type(speed_tables), intent(in) :: tb
-        integer, intent(in) :: n
-        real(dp), intent(in) :: zs(:), ss(:), s2c(0:), zmin(:), d, tau
+        type(profile_tables), intent(in) :: pr
+        real(dp), intent(in) :: d, tau
         real(dp), intent(inout) :: x(0:tb%m)
         real(dp), intent(out) :: r(0:tb%m), tot(4), mg, mf
         integer, intent(out) :: nrun, runs(:), nclip, clip(MAX_CLIP)
@@ -394,10 +499,11 @@ contains
         ! CHUNK-wide accumulators of the totals and margins.
         real(dp) :: accf(CHUNK), accfx(CHUNK), minmg(CHUNK), minmf(CHUNK)
         real(dp) :: wf, s2, tauf
-        integer :: s, m, ncount
+        integer :: s, m, ncount, n
         logical :: touching
 
         m = tb%m
+        n = pr%n
         r = 0.0_dp
         nrun = 0
         nclip = 0
@@ -415,9 +521,9 @@ contains
         end if
         s = 1
         wf = tb%w1w * x(0) + arm_sum(m, tb%w1, x(1:m))
-        touching = d - zs(1) > wf
-        minmg(1) = abs(d - zs(1) - wf)
-        call add_crit(1, CRIT_TEST, abs(d - zs(1) - wf))
+        touching = d - pr%zs(1) > wf
+        minmg(1) = abs(d - pr%zs(1) - wf)
+        call add_crit(1, CRIT_TEST, abs(d - pr%zs(1) - wf))
         do while (s <= n)
             if (touching) then
                 call contact_run()
@@ -446,7 +552,7 @@ contains
             integer :: pos(CHUNK), a, j0, jt, nj, nt, jj, k, t, len, lim
 
             ! First step: w linear from the compression before s to g.
-            g = d - zs(s)
+            g = d - pr%zs(s)
             gs = g
             gw = g - x(0)
             vk(1:m) = x(1:m) - x(0)
@@ -457,7 +563,7 @@ contains
             fval = tb%ginf * g + tb%eta_dt * gw - arm_sum(m, tb%gk, vk(1:m))
             f = max(fval, 0.0_dp)
             accf(1) = accf(1) + f
-            accfx(1) = accfx(1) + f * ss(s)
+            accfx(1) = accfx(1) + f * pr%ss(s)
             ncount = ncount + 1
             minmf(1) = min(minmf(1), abs(fval))
             call add_crit(s, CRIT_FORCE, abs(fval))
@@ -467,7 +573,7 @@ contains
                 frec(s) = f
                 crec(s) = 1
             end if
-            c0(1:m) = vk(1:m) - tb%zk(:, s)
+            c0(1:m) = vk(1:m) - tb%zk(1:m, s)
             c(1:m) = c0(1:m)
             a = s
             jt = 0
@@ -496,8 +602,8 @@ contains
                 ! the run's sites in this chunk are those before the first
                 ! site out of contact (an integer minimum: vectorised, exact).
                 do jj = 1, CHUNK
-                    gi = d - zs(a + j0 + jj - 1)
-                    gp = d - zs(a + j0 + jj - 2)
+                    gi = d - pr%zs(a + j0 + jj - 1)
+                    gp = d - pr%zs(a + j0 + jj - 2)
                     marg(jj) = gi - (tb%c1 * gp + (tb%wz(a + j0 + jj - 2) + wacc(jj)))
                     fv(jj) = tb%ginf * gi + tb%eta_dt * (gi - gp) - (tb%fz(a + j0 + jj - 1) + facc(jj))
                     pos(jj) = merge(jj, CHUNK + 1, .not. marg(jj) > 0.0_dp)
@@ -510,7 +616,7 @@ contains
                 do jj = 1, CHUNK
                     f = merge(max(fv(jj), 0.0_dp), 0.0_dp, jj <= nt)
                     accf(jj) = accf(jj) + f
-                    accfx(jj) = accfx(jj) + f * ss(a + j0 + jj - 1)
+                    accfx(jj) = accfx(jj) + f * pr%ss(a + j0 + jj - 1)
                     minmg(jj) = min(minmg(jj), merge(abs(marg(jj)), huge(1.0_dp), jj <= lim))
                     minmf(jj) = min(minmf(jj), merge(abs(fv(jj)), huge(1.0_dp), jj <= nt))
                     pos(jj) = merge(1, 0, (jj <= nt .and. .not. abs(fv(jj)) >= tauf) &
@@ -527,7 +633,7 @@ contains
                 ncount = ncount + nt
                 if (record) then
                     do jj = 1, nt
-                        wrec(a + j0 + jj - 1) = d - zs(a + j0 + jj - 1)
+                        wrec(a + j0 + jj - 1) = d - pr%zs(a + j0 + jj - 1)
                         frec(a + j0 + jj - 1) = max(fv(jj), 0.0_dp)
                         crec(a + j0 + jj - 1) = 1
                     end do
@@ -538,17 +644,17 @@ contains
             ! The state at the run's last site t, and its increments.
             t = a + jt
             len = t - s
-            gt = d - zs(t)
-            vk(1:m) = tb%te(jt, :) * c(1:m) + tb%zk(:, t)
+            gt = d - pr%zs(t)
+            vk(1:m) = tb%te(jt, :) * c(1:m) + tb%zk(1:m, t)
             if (len > 0) then
                 call powers(tb, len, cw(1:m), cg(1:m))
                 r(1:m) = r(1:m) + (cg(1:m) * c0(1:m) &
-                    + tb%em1 * (tb%cz(:, t - 1) - tb%cz(:, s - 1)) + tb%q * (gt - gs))
+                    + tb%em1 * (tb%cz(1:m, t - 1) - tb%cz(1:m, s - 1)) + tb%q * (gt - gs))
                 r(0) = r(0) + (gt - gs)
             end if
             x(0) = gt
             x(1:m) = vk(1:m) + gt
-            s2 = s2 + (s2c(t) - s2c(s - 1))
+            s2 = s2 + (pr%s2c(t) - pr%s2c(s - 1))
             call add_run(nrun, runs, len + 1)
             s = t + 1
             if (s <= n) wf = tb%w1w * x(0) + arm_sum(m, tb%w1, x(1:m))
@@ -611,7 +717,7 @@ contains
                 do j0 = 2, jmax, CHUNK
                     nj = min(CHUNK, jmax - j0 + 1)
                     if (.not. record) then
-                        bound = lb((j0 - 2) / CHUNK + 1) - (d - zmin(s + j0 - 1))
+                        bound = lb((j0 - 2) / CHUNK + 1) - (d - pr%zmin(s + j0 - 1))
                         if (bound > tau) then
                             minmg(1) = min(minmg(1), bound)
                             cycle
@@ -625,7 +731,7 @@ contains
                     end do
                     if (mod(m, 2) == 1) wa = wa + tb%wt(j0:j0 + CHUNK - 1, m) * x(m)
                     wa = wa + wb
-                    gap = d - zs(s + j0 - 1:s + j0 + CHUNK - 2) - wa
+                    gap = d - pr%zs(s + j0 - 1:s + j0 + CHUNK - 2) - wa
                     ! the first site in contact, if any (positions up to nj
                     ! count), and margins below tau up to it
                     do jj = 1, CHUNK
@@ -656,9 +762,9 @@ contains
                 if (hit > 0 .or. s > n) return
                 ! NTAB free steps and no contact: test site s from the new state.
                 wf = tb%w1w * x(0) + arm_sum(m, tb%w1, x(1:m))
-                minmg(1) = min(minmg(1), abs(d - zs(s) - wf))
-                call add_crit(s, CRIT_TEST, abs(d - zs(s) - wf))
-                if (d - zs(s) > wf) return
+                minmg(1) = min(minmg(1), abs(d - pr%zs(s) - wf))
+                call add_crit(s, CRIT_TEST, abs(d - pr%zs(s) - wf))
+                if (d - pr%zs(s) > wf) return
             end do
         end subroutine free_run
 
@@ -705,7 +811,7 @@ contains
         real(dp) :: e(MAX_ARMS), sk(MAX_ARMS), qk(MAX_ARMS), as(MAX_ARMS), aq(MAX_ARMS)
         real(dp) :: ej(MAX_ARMS), dum(MAX_ARMS)
         real(dp) :: tw, bs, bq, eta_s, eta_q, g1, g2
-        integer :: ir, len, k, m, i, j, c, s, ic, jj, nkeep, ms
+        integer :: ir, len, k, m, i, j, c, s, ic, jj, nkeep, ms, np, ip, list(40)
 
         m = tb%m
         ms = tb%ms
@@ -730,7 +836,7 @@ contains
                 call powers(tb, len, ep(1:m), em(1:m))
                 call powers(tb, len - 1, ep1(1:m), dum(1:m))
                 sk(1:m) = merge(em(1:m) / tb%em1, real(len, dp), tb%em1 < 0.0_dp)
-                qk(1:m) = tb%rk(:, s) - ep(1:m) * tb%rk(:, s + len)
+                qk(1:m) = tb%rk(1:m, s) - ep(1:m) * tb%rk(1:m, s + len)
                 eta_s = tb%eta_dt
                 eta_q = tb%eta_dt * ss(s)
                 do while (ic <= nclip)
@@ -786,23 +892,20 @@ contains
                     ns = nkeep
                 end if
             else
-                i = 0
-                do while (-len > 0)
-                    if (btest(-len, 0)) then
-                        ! Y <- Y + X (Y + I): E**p T - I with T = I + Y (the
-                        ! columns' updates independent, rows vectorised).
-                        t(:, 1:ns) = y(:, 1:ns)
+                call free_pieces(-len, np, list)
+                do ip = 1, np
+                    i = list(ip)
+                    ! Y <- Y + X (Y + I): E**p T - I with T = I + Y (the
+                    ! columns' updates independent, rows vectorised).
+                    t(:, 1:ns) = y(:, 1:ns)
+                    do j = 1, ns
+                        t(cols(j), j) = t(cols(j), j) + 1.0_dp
+                    end do
+                    do c = 0, m
                         do j = 1, ns
-                            t(cols(j), j) = t(cols(j), j) + 1.0_dp
+                            y(:, j) = y(:, j) + tb%xq(:, c, i) * t(c, j)
                         end do
-                        do c = 0, m
-                            do j = 1, ns
-                                y(:, j) = y(:, j) + tb%xq(:, c, i) * t(c, j)
-                            end do
-                        end do
-                    end if
-                    len = -((-len) / 2)
-                    i = i + 1
+                    end do
                 end do
             end if
             s = s + abs(runs(ir))
@@ -899,6 +1002,154 @@ contains
         end function changes_less
 
     end function listed_sites_kept
+
+
+    ! ------------------------------------------------------------------
+    ! The profile
+    ! ------------------------------------------------------------------
+
+    !> Visiting order and forward slopes, the conventions of the Kelvin
+    !> chain (docs/model.md section 3): periodic profiles are visited
+    !> i0-1, ..., 1, n, ..., i0 with i0 the deepest site (smallest z0,
+    !> first on ties), slopes (z0(i+1) - z0(i))/dx with z0(n+1) = z0(1);
+    !> single asperities n, ..., 1 with the last slope repeated.
+    pure subroutine visiting_order(n, z0, dx, periodic, order, slope)
+        integer, intent(in) :: n
+        real(dp), intent(in) :: z0(n), dx
+        logical, intent(in) :: periodic
+        integer, intent(out) :: order(n)
+        real(dp), intent(out) :: slope(n)
+        integer :: i, i0
+
+        slope(1:n - 1) = (z0(2:n) - z0(1:n - 1)) / dx
+        if (periodic) then
+            slope(n) = (z0(1) - z0(n)) / dx
+            i0 = minloc(z0, dim=1)
+        else
+            slope(n) = slope(n - 1)
+            i0 = n + 1
+        end if
+        order(1:i0 - 1) = [(i, i = i0 - 1, 1, -1)]
+        order(i0:n) = [(i, i = n, i0, -1)]
+    end subroutine visiting_order
+
+
+    !> The profile's tables (visiting order and what the passes read of
+    !> it), built once per call.
+    pure subroutine build_profile(n, z0, dx, periodic, pr)
+        integer, intent(in) :: n
+        real(dp), intent(in) :: z0(n), dx
+        logical, intent(in) :: periodic
+        type(profile_tables), intent(out) :: pr
+        real(dp) :: slope(n)
+        integer :: i, w
+
+        pr%n = n
+        allocate(pr%order(n), pr%zs(n + CHUNK), pr%ss(n + CHUNK), pr%zmin(n + CHUNK))
+        allocate(pr%s2c(0:n), pr%zsort(n), pr%csort(0:n))
+        allocate(pr%pz(2, 0:n), pr%pzs(2, 0:n), pr%pss(2, 0:n), pr%pdzs(2, 0:n))
+        call visiting_order(n, z0, dx, periodic, pr%order, slope)
+        pr%zs(1:n) = z0(pr%order)
+        pr%ss(1:n) = slope(pr%order)
+        pr%zs(n + 1:) = pr%zs(n)
+        pr%ss(n + 1:) = 0.0_dp
+        ! zmin(i) = min(zs(i:i+CHUNK-1)) by doubling windows (past the end
+        ! the padding zs(n) counts).
+        pr%zmin = pr%zs
+        w = 1
+        do while (w < CHUNK)
+            pr%zmin(1:n + CHUNK - w) = min(pr%zmin(1:n + CHUNK - w), pr%zmin(1 + w:n + CHUNK))
+            w = 2 * w
+        end do
+        pr%s2c(0) = 0.0_dp
+        pr%csort(0) = 0.0_dp
+        pr%zsort = z0
+        call heap_sort(n, pr%zsort)
+        do i = 1, n
+            pr%s2c(i) = pr%s2c(i - 1) + pr%ss(i) * pr%ss(i)
+            pr%csort(i) = pr%csort(i - 1) + pr%zsort(i)
+        end do
+        ! sums over sites of z, z*slope, slope, (z_i-1 - z_i)*slope (the
+        ! closed-form totals of a contact run, lane_pass)
+        call prefix_sums(n, pr%zs(1:n), pr%pz)
+        call prefix_sums(n, pr%zs(1:n) * pr%ss(1:n), pr%pzs)
+        call prefix_sums(n, pr%ss(1:n), pr%pss)
+        slope(1) = 0.0_dp
+        slope(2:n) = (pr%zs(1:n - 1) - pr%zs(2:n)) * pr%ss(2:n)
+        call prefix_sums(n, slope, pr%pdzs)
+    end subroutine build_profile
+
+    !> Prefix sums p(:, i) = sum(a(1:i)) as unevaluated pairs hi + lo
+    !> (compensated), so that the sum over any range, (hi(j) - hi(i)) +
+    !> (lo(j) - lo(i)), is accurate relative to itself, not to the total.
+    pure subroutine prefix_sums(n, a, p)
+        integer, intent(in) :: n
+        real(dp), intent(in) :: a(n)
+        real(dp), intent(out) :: p(2, 0:n)
+        real(dp) :: hi, lo, s, bp
+        integer :: i
+
+        hi = 0.0_dp
+        lo = 0.0_dp
+        p(:, 0) = 0.0_dp
+        do i = 1, n
+            s = hi + a(i)
+            bp = s - hi
+            lo = lo + ((hi - (s - bp)) + (a(i) - bp))
+            hi = s
+            p(1, i) = hi
+            p(2, i) = lo
+        end do
+    end subroutine prefix_sums
+
+    !> The sum over sites i+1..j from prefix sums p (prefix_sums).
+    pure real(dp) function range_sum(p, i, j) result(total)
+        real(dp), intent(in) :: p(:, 0:)
+        integer, intent(in) :: i, j
+
+        total = (p(1, j) - p(1, i)) + (p(2, j) - p(2, i))
+    end function range_sum
+
+    !> a sorted in increasing order (heapsort).
+    pure subroutine heap_sort(n, a)
+        integer, intent(in) :: n
+        real(dp), intent(inout) :: a(n)
+        real(dp) :: t
+        integer :: i, last
+
+        do i = n / 2, 1, -1
+            call sift_down(n, a, i, n)
+        end do
+        do last = n, 2, -1
+            t = a(1)
+            a(1) = a(last)
+            a(last) = t
+            call sift_down(n, a, 1, last - 1)
+        end do
+    end subroutine heap_sort
+
+
+    !> Restore the max-heap a(first:last) below its root first.
+    pure subroutine sift_down(n, a, first, last)
+        integer, intent(in) :: n, first, last
+        real(dp), intent(inout) :: a(n)
+        integer :: root, child
+        real(dp) :: t
+
+        root = first
+        do
+            child = 2 * root
+            if (child > last) exit
+            if (child < last) then
+                if (a(child + 1) > a(child)) child = child + 1
+            end if
+            if (.not. a(child) > a(root)) exit
+            t = a(root)
+            a(root) = a(child)
+            a(child) = t
+            root = child
+        end do
+    end subroutine sift_down
 
 
     !> The sum of a CHUNK-wide accumulator in a fixed order.
