@@ -245,7 +245,9 @@ contains
             x0(0) = gmax
             call guess_arms(tb, pr, d, x0(1:m))
         end if
-        tau = CRIT_REL * gmax
+        ! (margins are listed and bounded on the scale of the largest
+        ! interference; gmax is that only on a periodic profile)
+        tau = CRIT_REL * max(d - pr%zsort(1), 0.0_dp)
         passes = 0
         nrun_y = -1
         nclip_y = -2
@@ -259,7 +261,7 @@ contains
             if (.not. (periodic .and. gmax > 0.0_dp)) return
             if (.not. same_sets()) then
                 ! A new contact set: the pass map of this one.
-                call pass_derivatives(tb, pr%ss, nrun, ws%runs(1:nrun), max(nclip, 0), clip, &
+                call pass_derivatives(tb, pr, nrun, ws%runs(1:nrun), max(nclip, 0), clip, &
                                       ws%runs(nrun) < 0, ns, cols(1:m + 1), ws%y, &
                                       gtot(:, 0:m), ws%t)
                 do i = 1, ns
@@ -567,7 +569,7 @@ contains
         call lane_pass(tb, pr, d, 0.0_dp, x, rs, tot, nrun, runs(2:), mg, mf, nclip, clip, &
                        ncrit, csite, ckind, cmarg, .false., wdum, fdum, cdum)
         runs(1) = nrun
-        call pass_derivatives(tb, pr%ss, nrun, runs(2:nrun + 1), max(nclip, 0), clip, .true., &
+        call pass_derivatives(tb, pr, nrun, runs(2:nrun + 1), max(nclip, 0), clip, .true., &
                               ns, cols, ys, gtot, ts)
         r(sidx) = rs
         y(sidx, sidx) = ys(0:m, :)

@@ -60,6 +60,8 @@ module pyfric_prony_runs
     ! its totals; a pass with more gives up that shortcut (they are rare:
     ! measured 123 of 617284 contact sites on the benchmark grid).
     integer, parameter :: MAX_CLIP = 64
+    ! Sites between checkpoints of the arms' profile recursions.
+    integer, parameter :: ZSTEP = 16
     ! Free runs shorter than this are one tabulated piece E**len - I; a
     ! longer one adds the binary powers of its multiple of SHORT.
     integer, parameter :: SHORT = 32
@@ -128,11 +130,15 @@ module pyfric_prony_runs
         integer :: nq = 0                     ! pieces
         real(dp), allocatable :: wt(:, :)     ! w row of E**j, (NTAB + CHUNK, 0:m), 0 beyond NTAB
         real(dp), allocatable :: wtmin(:, :)  ! its least over each block of the free search, >= 0, (NBLOCK, 0:m)
-        ! the arms' profile tables (m x n each, written once per speed: their
-        ! cost is memory traffic, so they are not padded)
-        real(dp), allocatable :: zk(:, :)     ! Z, (m, n)
-        real(dp), allocatable :: cz(:, :)     ! prefix sums of Z, (m, 0:n)
-        real(dp), allocatable :: rk(:, :)     ! slopes filtered backwards, (m, n + 1)
+        ! The arms' profile recursions at checkpoints, sites 1 + ZSTEP c
+        ! (c = 0, 1, ...): a pass needs them at run boundaries only, and
+        ! whole m x n tables cost more in memory traffic than stepping
+        ! from the nearest checkpoint (z_at, r_at: the same operations, so
+        ! the same bits).
+        real(dp), allocatable :: zk(:, :)     ! Z at the checkpoints, (m, 0:nck)
+        real(dp), allocatable :: cz(:, :)     ! prefix sums of Z to the site before, (m, 0:nck)
+        real(dp), allocatable :: rk(:, :)     ! slopes filtered backwards, (m, 0:nck + 1)
+        real(dp), allocatable :: cdec(:), pdec(:)   ! e_k and p_k (m), for the recursions
         real(dp), allocatable :: fz(:), wz(:) ! FZ, WZ (n + CHUNK, zero beyond n)
         real(dp), allocatable :: bsmin(:), asmin(:)   ! the contact chunks' bounds (n + CHUNK)
         real(dp), allocatable :: pf(:, :), pfs(:, :)  ! prefix sums of FZ, FZ*slope (2, 0:n)
@@ -159,6 +165,78 @@ contains
         end do
         total = ((acc(1) + acc(5)) + (acc(3) + acc(7))) + ((acc(2) + acc(6)) + (acc(4) + acc(8)))
     end function arm_sum
+
+    !> Z(:, i) and CZ(:, i - 1) (the arms' zero-state response to the
+    !> profile at site i and its prefix sum to the site before), stepped
+    !> from the checkpoint at or before i.
+    pure subroutine z_at(tb, pr, i, z, czm1)
+        type(speed_tables), intent(in) :: tb
+        type(profile_tables), intent(in) :: pr
+        integer, intent(in) :: i
+        real(dp), intent(out) :: z(tb%m), czm1(tb%m)
+        real(dp) :: dz
+        integer :: l, k, c
+
+        c = (i - 1) / ZSTEP
+        z = tb%zk(:, c)
+        czm1 = tb%cz(:, c)
+        do l = 1 + ZSTEP * c + 1, i
+            dz = pr%zs(l - 1) - pr%zs(l)
+            do k = 1, tb%m
+                czm1(k) = czm1(k) + z(k)
+                z(k) = tb%cdec(k) * z(k) - tb%pdec(k) * dz
+            end do
+        end do
+    end subroutine z_at
+
+    !> R(:, i) (1 <= i <= n + 1), stepped back from the checkpoint at or
+    !> after i.
+    pure subroutine r_at(tb, pr, i, rv)
+        type(speed_tables), intent(in) :: tb
+        type(profile_tables), intent(in) :: pr
+        integer, intent(in) :: i
+        real(dp), intent(out) :: rv(tb%m)
+        integer :: l, k, c, ic
+
+        if (i > tb%n) then
+            rv = 0.0_dp
+            return
+        end if
+        c = (i - 1 + ZSTEP - 1) / ZSTEP
+        ic = 1 + ZSTEP * c
+        if (ic > tb%n) then
+            ! past the last checkpoint: from R(n + 1) = 0
+            rv = 0.0_dp
+            ic = tb%n + 1
+        else
+            rv = tb%rk(:, c)
+        end if
+        do l = ic - 1, i, -1
+            do k = 1, tb%m
+                rv(k) = pr%ss(l) + tb%cdec(k) * rv(k)
+            end do
+        end do
+    end subroutine r_at
+
+    !> sum_k max(c_k ea_k, c_k eb_k) in a fixed order: an upper bound of
+    !> sum_k c_k e_k**j for j between the exponents of ea and eb.
+    pure real(dp) function end_bound(m, c, ea, eb) result(total)
+        integer, intent(in) :: m
+        real(dp), intent(in) :: c(m), ea(m), eb(m)
+        real(dp) :: acc(8)
+        integer :: k0, k
+
+        acc = 0.0_dp
+        k0 = 1
+        do while (k0 + 7 <= m)
+            acc = acc + max(c(k0:k0 + 7) * ea(k0:k0 + 7), c(k0:k0 + 7) * eb(k0:k0 + 7))
+            k0 = k0 + 8
+        end do
+        do k = k0, m
+            acc(k - k0 + 1) = acc(k - k0 + 1) + max(c(k) * ea(k), c(k) * eb(k))
+        end do
+        total = ((acc(1) + acc(5)) + (acc(3) + acc(7))) + ((acc(2) + acc(6)) + (acc(4) + acc(8)))
+    end function end_bound
 
     !> e_k**len and e_k**len - 1 of every arm, for any len >= 0 (the
     !> tables up to NTAB), vectorised over the arms.
@@ -205,7 +283,7 @@ contains
         ! (the large ones are m x n: fresh pages for every speed cost more
         ! than filling them).
         if (allocated(tb%zk)) then
-            if (size(tb%gk) /= m .or. size(tb%zk, 2) /= n .or. size(tb%xp, 3) /= tb%nb &
+            if (size(tb%gk) /= m .or. size(tb%fz) /= n + CHUNK .or. size(tb%xp, 3) /= tb%nb &
                 .or. size(tb%xq, 3) /= tb%nq) &
                 call release_tables(tb)
         end if
@@ -214,8 +292,9 @@ contains
             allocate(tb%epow(m, 0:NTAB + CHUNK), tb%em1pow(m, 0:NTAB), tb%te(0:NTAB + CHUNK, m))
             allocate(tb%kfirst(0:NTAB), tb%xp(0:m, 0:m, 0:tb%nb - 1), tb%wt(NTAB + CHUNK, 0:m))
             allocate(tb%xq(0:tb%ms - 1, 0:m, tb%nq), tb%wtmin(NBLOCK, 0:m))
-            allocate(tb%zk(m, n), tb%cz(m, 0:n), tb%fz(n + CHUNK), tb%wz(n + CHUNK))
-            allocate(tb%rk(m, n + 1), tb%bsmin(n + CHUNK), tb%asmin(n + CHUNK))
+            allocate(tb%zk(m, 0:(n - 1) / ZSTEP), tb%cz(m, 0:(n - 1) / ZSTEP))
+            allocate(tb%rk(m, 0:(n - 1) / ZSTEP + 1), tb%cdec(m), tb%pdec(m))
+            allocate(tb%fz(n + CHUNK), tb%wz(n + CHUNK), tb%bsmin(n + CHUNK), tb%asmin(n + CHUNK))
             allocate(tb%pf(2, 0:n), tb%pfs(2, 0:n))
         end if
         tb%gk = gk
@@ -325,22 +404,28 @@ contains
         mp = m
         c(1:m) = 1.0_dp + tb%em1
         pp(1:m) = tb%p
-        tb%cz(:, 0) = 0.0_dp
+        tb%cdec = c(1:m)
+        tb%pdec = tb%p
         zc(1:mp) = 0.0_dp
         cc(1:mp) = 0.0_dp
         do i0 = 1, n, ZBLOCK
             nbk = min(ZBLOCK, n - i0 + 1)
             do i = i0, i0 + nbk - 1
                 ! (explicit loops: column assignments within one array
-                ! would get a temporary)
-                dz = 0.0_dp
-                if (i > 1) dz = pr%zs(i - 1) - pr%zs(i)
-                do k = 1, mp
-                    zc(k) = c(k) * zc(k) - pp(k) * dz
-                    cc(k) = cc(k) + zc(k)
-                    tb%zk(k, i) = zc(k)
-                    tb%cz(k, i) = cc(k)
-                end do
+                ! would get a temporary).  cc = CZ(i - 1), zc = Z(i).
+                if (i > 1) then
+                    dz = pr%zs(i - 1) - pr%zs(i)
+                    do k = 1, mp
+                        cc(k) = cc(k) + zc(k)
+                        zc(k) = c(k) * zc(k) - pp(k) * dz
+                    end do
+                end if
+                if (mod(i - 1, ZSTEP) == 0) then
+                    do k = 1, m
+                        tb%zk(k, (i - 1) / ZSTEP) = zc(k)
+                        tb%cz(k, (i - 1) / ZSTEP) = cc(k)
+                    end do
+                end if
                 do k = 1, m
                     zb(i - i0 + 1, k) = zc(k)
                 end do
@@ -354,15 +439,15 @@ contains
         end do
         tb%fz(n + 1:) = 0.0_dp
         tb%wz(n + 1:) = 0.0_dp
-        ! R_k,i = sum_{i' >= i} e_k**(i'-i) slope_i': the slope sums of the
-        ! totals' derivatives over a contact run (pass_derivatives).
+        ! R_k,i = sum_{i' >= i} e_k**(i'-i) slope_i' (R_k,n+1 = 0): the slope
+        ! sums of a contact run's totals, at the checkpoints (r_at).
         zc(1:mp) = 0.0_dp
-        tb%rk(:, n + 1) = 0.0_dp
+        tb%rk(:, (n - 1) / ZSTEP + 1) = 0.0_dp
         do i = n, 1, -1
             do k = 1, mp
                 zc(k) = pr%ss(i) + c(k) * zc(k)
-                tb%rk(k, i) = zc(k)
             end do
+            if (mod(i - 1, ZSTEP) == 0) tb%rk(:, (i - 1) / ZSTEP) = zc(1:m)
         end do
         ! The contact chunks' bounds (lane_pass): the parts of a site's
         ! test margin and force that do not depend on d or the run,
@@ -392,7 +477,8 @@ contains
         type(speed_tables), intent(inout) :: tb
 
         deallocate(tb%gk, tb%rate, tb%em1, tb%q, tb%a, tb%p, tb%w1, tb%epow, tb%em1pow, &
-                   tb%te, tb%kfirst, tb%xp, tb%xq, tb%wt, tb%wtmin, tb%zk, tb%cz, tb%rk, tb%fz, tb%wz, &
+                   tb%te, tb%kfirst, tb%xp, tb%xq, tb%wt, tb%wtmin, tb%zk, tb%cz, tb%rk, &
+                   tb%cdec, tb%pdec, tb%fz, tb%wz, &
                    tb%bsmin, tb%asmin, tb%pf, tb%pfs)
     end subroutine release_tables
 
@@ -487,7 +573,7 @@ contains
                          csite, ckind, cmarg, record, wrec, frec, crec)
         type(speed_tables), intent(in) :: tb
         type(profile_tables), intent(in) :: pr
-        real(dp), intent(in) :: d, tau
+        real(dp), intent(in) :: d, tau     ! tau >= 0
         real(dp), intent(inout) :: x(0:tb%m)
         real(dp), intent(out) :: r(0:tb%m), tot(4), mg, mf
         integer, intent(out) :: nrun, runs(:), nclip, clip(MAX_CLIP)
@@ -498,7 +584,7 @@ contains
         integer, intent(inout) :: crec(:)
         ! CHUNK-wide accumulators of the totals and margins.
         real(dp) :: accf(CHUNK), accfx(CHUNK), minmg(CHUNK), minmf(CHUNK)
-        real(dp) :: wf, s2, tauf
+        real(dp) :: wf, s2, tauf, psk, pxsk
         integer :: s, m, ncount, n
         logical :: touching
 
@@ -511,6 +597,8 @@ contains
         tauf = tb%kf * tau
         accf = 0.0_dp
         accfx = 0.0_dp
+        psk = 0.0_dp
+        pxsk = 0.0_dp
         minmg = huge(1.0_dp)
         minmf = huge(1.0_dp)
         s2 = 0.0_dp
@@ -533,8 +621,8 @@ contains
                 touching = .true.
             end if
         end do
-        tot(1) = fixed_sum(accf)
-        tot(2) = fixed_sum(accfx)
+        tot(1) = fixed_sum(accf) + psk
+        tot(2) = fixed_sum(accfx) + pxsk
         tot(3) = real(ncount, dp)
         tot(4) = s2
         mg = minval(minmg)
@@ -547,9 +635,10 @@ contains
         !> the run and x in the state at its last site.
         subroutine contact_run()
             real(dp) :: vk(MAX_ARMS), c(MAX_ARMS), c0(MAX_ARMS), cw(MAX_ARMS), cg(MAX_ARMS)
+            real(dp) :: zi(MAX_ARMS), czs(MAX_ARMS), czt(MAX_ARMS)
             real(dp) :: wacc(CHUNK), facc(CHUNK), marg(CHUNK), fv(CHUNK)
-            real(dp) :: g, gw, f, fval, gs, gt, gi, gp
-            integer :: pos(CHUNK), a, j0, jt, nj, nt, jj, k, t, len, lim
+            real(dp) :: g, gw, f, fval, gs, gt, gi, gp, lbm, lbf
+            integer :: pos(CHUNK), a, j0, jt, nj, nt, jj, k, t, len, lim, j1
 
             ! First step: w linear from the compression before s to g.
             g = d - pr%zs(s)
@@ -573,15 +662,19 @@ contains
                 frec(s) = f
                 crec(s) = 1
             end if
-            c0(1:m) = vk(1:m) - tb%zk(1:m, s)
+            call z_at(tb, pr, s, zi(1:m), czs(1:m))
+            c0(1:m) = vk(1:m) - zi(1:m)
             c(1:m) = c0(1:m)
             a = s
             jt = 0
+            j1 = 0
             ! Sites a + j, j = jt + 1, ...: chunks while the contact lasts.
             do
                 j0 = jt + 1
                 if (a + j0 > n) exit
                 if (j0 > NTAB) then
+                    if (j1 > 0) call sum_range(a, c, j1, jt)
+                j1 = 0
                     c(1:m) = c(1:m) * tb%te(NTAB, :)
                     a = a + NTAB
                     jt = jt - NTAB
@@ -590,6 +683,27 @@ contains
                 nj = min(CHUNK, n - (a + j0) + 1, NTAB + 1 - j0)
                 cw(1:m) = tb%w1 * c(1:m)
                 cg(1:m) = tb%gk * c(1:m)
+                if (.not. record) then
+                    ! Bounds over the chunk's sites: each arm's term of W and
+                    ! F is monotone in j, so it lies between its values at
+                    ! the chunk's ends; the rest is tabulated per window.
+                    lbm = (1.0_dp - tb%c1) * d + tb%bsmin(a + j0) &
+                        - end_bound(m, cw(1:m), tb%epow(:, j0 - 1), tb%epow(:, j0 + CHUNK - 2))
+                    lbf = tb%ginf * d + tb%asmin(a + j0) &
+                        - end_bound(m, cg(1:m), tb%epow(:, j0), tb%epow(:, j0 + CHUNK - 1))
+                    if (lbm > tau .and. lbf > tauf) then
+                        ! Every site in contact, none clipped, no margin to
+                        ! list: summed in closed form with the range.
+                        if (j1 == 0) j1 = j0
+                        minmg(2) = min(minmg(2), lbm)
+                        minmf(2) = min(minmf(2), lbf)
+                        ncount = ncount + nj
+                        jt = j0 + nj - 1
+                        cycle
+                    end if
+                end if
+                if (j1 > 0) call sum_range(a, c, j1, jt)
+                j1 = 0
                 ! (accumulators from zero, FZ and WZ added after: a copy
                 ! into them first costs a store-forwarding stall)
                 wacc = 0.0_dp
@@ -641,15 +755,17 @@ contains
                 jt = j0 + nt - 1
                 if (nt < nj) exit
             end do
+            if (j1 > 0) call sum_range(a, c, j1, jt)
             ! The state at the run's last site t, and its increments.
             t = a + jt
             len = t - s
             gt = d - pr%zs(t)
-            vk(1:m) = tb%te(jt, :) * c(1:m) + tb%zk(1:m, t)
+            call z_at(tb, pr, t, zi(1:m), czt(1:m))
+            vk(1:m) = tb%te(jt, :) * c(1:m) + zi(1:m)
             if (len > 0) then
                 call powers(tb, len, cw(1:m), cg(1:m))
                 r(1:m) = r(1:m) + (cg(1:m) * c0(1:m) &
-                    + tb%em1 * (tb%cz(1:m, t - 1) - tb%cz(1:m, s - 1)) + tb%q * (gt - gs))
+                    + tb%em1 * (czt(1:m) - czs(1:m)) + tb%q * (gt - gs))
                 r(0) = r(0) + (gt - gs)
             end if
             x(0) = gt
@@ -658,7 +774,43 @@ contains
             call add_run(nrun, runs, len + 1)
             s = t + 1
             if (s <= n) wf = tb%w1w * x(0) + arm_sum(m, tb%w1, x(1:m))
+
+
         end subroutine contact_run
+
+        !> The sums of f and f*slope over a contact run's sites a + jb .. a + je
+        !> (run constants c_k anchored at a)
+        !> (all in contact, unclipped), in closed form:
+        !>   f_i = G_inf g_i + eta_p/dt (g_i - g_i-1) - FZ_i
+        !>         - sum_k G_k c_k e_k**j,  j = i - a,
+        !> the site sums from compensated prefix sums, the arms' from the
+        !> geometric sums e**jb (e**L - 1)/(e - 1) and, with the slopes,
+        !> e**jb (R_k,a+jb - e**L R_k,a+je+1).
+        subroutine sum_range(a, c, jb, je)
+            integer, intent(in) :: a, jb, je
+            real(dp), intent(in) :: c(MAX_ARMS)
+            real(dp) :: eb(MAX_ARMS), el(MAX_ARMS), eml(MAX_ARMS), dum(MAX_ARMS)
+            real(dp) :: geo(MAX_ARMS), rq(MAX_ARMS), cg(MAX_ARMS), r1(MAX_ARMS), r2(MAX_ARMS)
+            integer :: i1, i2, ln
+
+            i1 = a + jb
+            i2 = a + je
+            ln = je - jb + 1
+            call powers(tb, jb, eb(1:m), dum(1:m))
+            call powers(tb, ln, el(1:m), eml(1:m))
+            geo(1:m) = eb(1:m) * merge(eml(1:m) / tb%em1, real(ln, dp), tb%em1 < 0.0_dp)
+            call r_at(tb, pr, i1, r1(1:m))
+            call r_at(tb, pr, i2 + 1, r2(1:m))
+            rq(1:m) = eb(1:m) * (r1(1:m) - el(1:m) * r2(1:m))
+            cg(1:m) = tb%gk * c(1:m)
+            psk = psk + ((tb%ginf * (ln * d - range_sum(pr%pz, i1 - 1, i2)) &
+                         + tb%eta_dt * (pr%zs(i1 - 1) - pr%zs(i2)) &
+                         - range_sum(tb%pf, i1 - 1, i2)) - arm_sum(m, cg(1:m), geo(1:m)))
+            pxsk = pxsk + ((tb%ginf * (d * range_sum(pr%pss, i1 - 1, i2) &
+                                      - range_sum(pr%pzs, i1 - 1, i2)) &
+                           + tb%eta_dt * range_sum(pr%pdzs, i1 - 1, i2) &
+                           - range_sum(tb%pfs, i1 - 1, i2)) - arm_sum(m, cg(1:m), rq(1:m)))
+        end subroutine sum_range
 
         !> List clipped contact site i (nclip = -1 once the list is full).
         subroutine add_clip(i)
@@ -798,10 +950,10 @@ contains
     !>   sites: closed forms ((e_k**len - 1)/(e_k - 1), R_k,s - e_k**len
     !>   R_k,s+len) less the clipped sites' terms;
     !>   free run of len sites: T <- E**len T, by binary powers.
-    pure subroutine pass_derivatives(tb, ss, nrun, runs, nclip, clip, full, ns, cols, y, &
+    pure subroutine pass_derivatives(tb, pr, nrun, runs, nclip, clip, full, ns, cols, y, &
                                      gtot, t)
         type(speed_tables), intent(in) :: tb
-        real(dp), intent(in) :: ss(:)
+        type(profile_tables), intent(in) :: pr
         integer, intent(in) :: nrun, runs(nrun), nclip, clip(:)
         logical, intent(in) :: full
         integer, intent(out) :: ns, cols(tb%m + 1)
@@ -809,7 +961,7 @@ contains
         real(dp), intent(inout) :: t(0:tb%ms - 1, tb%m + 1)     ! workspace
         real(dp) :: ep(0:MAX_STATE - 1), ep1a(0:MAX_STATE - 1), em(0:MAX_ARMS), ep1(MAX_ARMS)
         real(dp) :: e(MAX_ARMS), sk(MAX_ARMS), qk(MAX_ARMS), as(MAX_ARMS), aq(MAX_ARMS)
-        real(dp) :: ej(MAX_ARMS), dum(MAX_ARMS)
+        real(dp) :: ej(MAX_ARMS), dum(MAX_ARMS), r1(MAX_ARMS), r2(MAX_ARMS)
         real(dp) :: tw, bs, bq, eta_s, eta_q, g1, g2
         integer :: ir, len, k, m, i, j, c, s, ic, jj, nkeep, ms, np, ip, list(40)
 
@@ -836,15 +988,17 @@ contains
                 call powers(tb, len, ep(1:m), em(1:m))
                 call powers(tb, len - 1, ep1(1:m), dum(1:m))
                 sk(1:m) = merge(em(1:m) / tb%em1, real(len, dp), tb%em1 < 0.0_dp)
-                qk(1:m) = tb%rk(1:m, s) - ep(1:m) * tb%rk(1:m, s + len)
+                call r_at(tb, pr, s, r1(1:m))
+                call r_at(tb, pr, s + len, r2(1:m))
+                qk(1:m) = r1(1:m) - ep(1:m) * r2(1:m)
                 eta_s = tb%eta_dt
-                eta_q = tb%eta_dt * ss(s)
+                eta_q = tb%eta_dt * pr%ss(s)
                 do while (ic <= nclip)
                     if (clip(ic) >= s + len) exit
                     jj = clip(ic) - s
                     call powers(tb, jj, ej(1:m), dum(1:m))
                     sk(1:m) = sk(1:m) - ej(1:m)
-                    qk(1:m) = qk(1:m) - ej(1:m) * ss(clip(ic))
+                    qk(1:m) = qk(1:m) - ej(1:m) * pr%ss(clip(ic))
                     if (jj == 0) then
                         eta_s = 0.0_dp
                         eta_q = 0.0_dp
