@@ -89,7 +89,7 @@ module pyfric_prony
     use pyfric_prony_free, only: free_increment
     use pyfric_prony_runs, only: NTAB, CHUNK, MAX_ARMS, MAX_CLIP, MAX_CRIT, speed_tables, &
                                  profile_tables, build_profile, build_tables, lane_pass, &
-                                 arm_sum, pass_derivatives, listed_sites_kept
+                                 arm_sum, fixed_sum, pass_derivatives, listed_sites_kept
     implicit none
     private
 
@@ -342,7 +342,7 @@ contains
         type(profile_tables), intent(in) :: pr
         real(dp), intent(in) :: d
         real(dp), intent(out) :: u(tb%m)
-        real(dp) :: rho, plateau, w0, w1, acc(MAX_ARMS), acb(MAX_ARMS)
+        real(dp) :: rho, plateau, w0(0:NTAB + CHUNK), w1(0:NTAB + CHUNK), acc(CHUNK), acb(CHUNK)
         integer :: lo, hi, k, j, jm, m, n
 
         n = pr%n
@@ -360,20 +360,27 @@ contains
             end if
         end do
         plateau = rho * plateau_u(lo)
+        ! u_k = a_k sum_j e_k**j w1_j + q_k sum_j e_k**j w0_j + e_k**jm U with
+        ! w0_j = w(n - j), w1_j = w(n - j - 1): dot products over the sites,
+        ! CHUNK at a time in fixed order.
         jm = min(n - 1, NTAB)
         m = tb%m
-        acc(1:m) = 0.0_dp
-        acb(1:m) = 0.0_dp
         do j = 0, jm - 1
-            w0 = max(d - pr%zs(n - j), plateau)
-            w1 = max(d - pr%zs(n - j - 1), plateau)
-            if (mod(j, 2) == 0) then
-                acc(1:m) = acc(1:m) + tb%epow(:, j) * (tb%a * w1 + tb%q * w0)
-            else
-                acb(1:m) = acb(1:m) + tb%epow(:, j) * (tb%a * w1 + tb%q * w0)
-            end if
+            w0(j) = max(d - pr%zs(n - j), plateau)
+            w1(j) = max(d - pr%zs(n - j - 1), plateau)
         end do
-        u = (acc(1:m) + acb(1:m)) + tb%epow(:, jm) * plateau_u(lo)
+        w0(jm:) = 0.0_dp
+        w1(jm:) = 0.0_dp
+        do k = 1, m
+            acc = 0.0_dp
+            acb = 0.0_dp
+            do j = 0, jm - 1, CHUNK
+                acc = acc + tb%te(j:j + CHUNK - 1, k) * w1(j:j + CHUNK - 1)
+                acb = acb + tb%te(j:j + CHUNK - 1, k) * w0(j:j + CHUNK - 1)
+            end do
+            u(k) = (tb%a(k) * fixed_sum(acc) + tb%q(k) * fixed_sum(acb)) &
+                + tb%epow(k, jm) * plateau_u(lo)
+        end do
 
     contains
 

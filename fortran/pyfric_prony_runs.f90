@@ -48,7 +48,7 @@ module pyfric_prony_runs
 
     public :: profile_tables, build_profile, speed_tables, build_tables, lane_pass
     public :: NTAB, CHUNK, MAX_ARMS, MAX_STATE, MAX_CLIP, MAX_CRIT, CRIT_TEST, CRIT_FORCE
-    public :: NEGLIGIBLE, arm_sum, pass_derivatives, listed_sites_kept
+    public :: NEGLIGIBLE, arm_sum, fixed_sum, pass_derivatives, listed_sites_kept
 
     ! Steps covered by one table (e_k**j, the w row of E**j): a longer
     ! contact run re-anchors its constants every NTAB sites, a longer free
@@ -138,7 +138,7 @@ module pyfric_prony_runs
         real(dp), allocatable :: zk(:, :)     ! Z at the checkpoints, (m, 0:nck)
         real(dp), allocatable :: cz(:, :)     ! prefix sums of Z to the site before, (m, 0:nck)
         real(dp), allocatable :: rk(:, :)     ! slopes filtered backwards, (m, 0:nck + 1)
-        real(dp), allocatable :: cdec(:), pdec(:)   ! e_k and p_k (m), for the recursions
+        real(dp), allocatable :: cdec(:), pdec(:)   ! e_k and p_k for the recursions, 0-padded to whole vectors
         real(dp), allocatable :: fz(:), wz(:) ! FZ, WZ (n + CHUNK, zero beyond n)
         real(dp), allocatable :: bsmin(:), asmin(:)   ! the contact chunks' bounds (n + CHUNK)
         real(dp), allocatable :: pf(:, :), pfs(:, :)  ! prefix sums of FZ, FZ*slope (2, 0:n)
@@ -174,19 +174,22 @@ contains
         type(profile_tables), intent(in) :: pr
         integer, intent(in) :: i
         real(dp), intent(out) :: z(tb%m), czm1(tb%m)
-        real(dp) :: dz
-        integer :: l, k, c
+        real(dp) :: dz, zl(MAX_STATE), cl(MAX_STATE)
+        integer :: l, c, mp
 
+        mp = size(tb%cdec)
         c = (i - 1) / ZSTEP
-        z = tb%zk(:, c)
-        czm1 = tb%cz(:, c)
+        zl(1:mp) = 0.0_dp
+        cl(1:mp) = 0.0_dp
+        zl(1:tb%m) = tb%zk(:, c)
+        cl(1:tb%m) = tb%cz(:, c)
         do l = 1 + ZSTEP * c + 1, i
             dz = pr%zs(l - 1) - pr%zs(l)
-            do k = 1, tb%m
-                czm1(k) = czm1(k) + z(k)
-                z(k) = tb%cdec(k) * z(k) - tb%pdec(k) * dz
-            end do
+            cl(1:mp) = cl(1:mp) + zl(1:mp)
+            zl(1:mp) = tb%cdec * zl(1:mp) - tb%pdec * dz
         end do
+        z = zl(1:tb%m)
+        czm1 = cl(1:tb%m)
     end subroutine z_at
 
     !> R(:, i) (1 <= i <= n + 1), stepped back from the checkpoint at or
@@ -196,47 +199,58 @@ contains
         type(profile_tables), intent(in) :: pr
         integer, intent(in) :: i
         real(dp), intent(out) :: rv(tb%m)
-        integer :: l, k, c, ic
+        real(dp) :: rl(MAX_STATE)
+        integer :: l, c, ic, mp
 
-        if (i > tb%n) then
-            rv = 0.0_dp
-            return
-        end if
-        c = (i - 1 + ZSTEP - 1) / ZSTEP
-        ic = 1 + ZSTEP * c
-        if (ic > tb%n) then
-            ! past the last checkpoint: from R(n + 1) = 0
-            rv = 0.0_dp
-            ic = tb%n + 1
-        else
-            rv = tb%rk(:, c)
-        end if
-        do l = ic - 1, i, -1
-            do k = 1, tb%m
-                rv(k) = pr%ss(l) + tb%cdec(k) * rv(k)
+        mp = size(tb%cdec)
+        rl(1:mp) = 0.0_dp
+        if (i <= tb%n) then
+            c = (i - 1 + ZSTEP - 1) / ZSTEP
+            ic = 1 + ZSTEP * c
+            if (ic > tb%n) then
+                ic = tb%n + 1      ! past the last checkpoint: from R(n + 1) = 0
+            else
+                rl(1:tb%m) = tb%rk(:, c)
+            end if
+            do l = ic - 1, i, -1
+                rl(1:mp) = pr%ss(l) + tb%cdec * rl(1:mp)
             end do
-        end do
+        end if
+        rv = rl(1:tb%m)
     end subroutine r_at
 
-    !> sum_k max(c_k ea_k, c_k eb_k) in a fixed order: an upper bound of
-    !> sum_k c_k e_k**j for j between the exponents of ea and eb.
-    pure real(dp) function end_bound(m, c, ea, eb) result(total)
-        integer, intent(in) :: m
-        real(dp), intent(in) :: c(m), ea(m), eb(m)
-        real(dp) :: acc(8)
-        integer :: k0, k
+    !> Upper bounds of W(j) = sum_k cw_k e_k**j over j = j0 - 1 .. j0 +
+    !> CHUNK - 2 and of F(j) = sum_k cg_k e_k**j over j = j0 .. j0 + CHUNK -
+    !> 1: each term is monotone in j, so at most the larger of its values
+    !> at the ends (sums in a fixed order).
+    pure subroutine chunk_bounds(tb, j0, cw, cg, ubw, ubf)
+        type(speed_tables), intent(in) :: tb
+        integer, intent(in) :: j0
+        real(dp), intent(in) :: cw(:), cg(:)
+        real(dp), intent(out) :: ubw, ubf
+        real(dp) :: aw(8), af(8)
+        integer :: k0, k, m
 
-        acc = 0.0_dp
+        m = tb%m
+        aw = 0.0_dp
+        af = 0.0_dp
         k0 = 1
         do while (k0 + 7 <= m)
-            acc = acc + max(c(k0:k0 + 7) * ea(k0:k0 + 7), c(k0:k0 + 7) * eb(k0:k0 + 7))
+            aw = aw + max(cw(k0:k0 + 7) * tb%epow(k0:k0 + 7, j0 - 1), &
+                          cw(k0:k0 + 7) * tb%epow(k0:k0 + 7, j0 + CHUNK - 2))
+            af = af + max(cg(k0:k0 + 7) * tb%epow(k0:k0 + 7, j0), &
+                          cg(k0:k0 + 7) * tb%epow(k0:k0 + 7, j0 + CHUNK - 1))
             k0 = k0 + 8
         end do
         do k = k0, m
-            acc(k - k0 + 1) = acc(k - k0 + 1) + max(c(k) * ea(k), c(k) * eb(k))
+            aw(k - k0 + 1) = aw(k - k0 + 1) + max(cw(k) * tb%epow(k, j0 - 1), &
+                                                  cw(k) * tb%epow(k, j0 + CHUNK - 2))
+            af(k - k0 + 1) = af(k - k0 + 1) + max(cg(k) * tb%epow(k, j0), &
+                                                  cg(k) * tb%epow(k, j0 + CHUNK - 1))
         end do
-        total = ((acc(1) + acc(5)) + (acc(3) + acc(7))) + ((acc(2) + acc(6)) + (acc(4) + acc(8)))
-    end function end_bound
+        ubw = ((aw(1) + aw(5)) + (aw(3) + aw(7))) + ((aw(2) + aw(6)) + (aw(4) + aw(8)))
+        ubf = ((af(1) + af(5)) + (af(3) + af(7))) + ((af(2) + af(6)) + (af(4) + af(8)))
+    end subroutine chunk_bounds
 
     !> e_k**len and e_k**len - 1 of every arm, for any len >= 0 (the
     !> tables up to NTAB), vectorised over the arms.
@@ -293,7 +307,8 @@ contains
             allocate(tb%kfirst(0:NTAB), tb%xp(0:m, 0:m, 0:tb%nb - 1), tb%wt(NTAB + CHUNK, 0:m))
             allocate(tb%xq(0:tb%ms - 1, 0:m, tb%nq), tb%wtmin(NBLOCK, 0:m))
             allocate(tb%zk(m, 0:(n - 1) / ZSTEP), tb%cz(m, 0:(n - 1) / ZSTEP))
-            allocate(tb%rk(m, 0:(n - 1) / ZSTEP + 1), tb%cdec(m), tb%pdec(m))
+            allocate(tb%rk(m, 0:(n - 1) / ZSTEP + 1), tb%cdec(8 * ((m + 7) / 8)))
+            allocate(tb%pdec(8 * ((m + 7) / 8)))
             allocate(tb%fz(n + CHUNK), tb%wz(n + CHUNK), tb%bsmin(n + CHUNK), tb%asmin(n + CHUNK))
             allocate(tb%pf(2, 0:n), tb%pfs(2, 0:n))
         end if
@@ -404,8 +419,10 @@ contains
         mp = m
         c(1:m) = 1.0_dp + tb%em1
         pp(1:m) = tb%p
-        tb%cdec = c(1:m)
-        tb%pdec = tb%p
+        tb%cdec = 0.0_dp
+        tb%pdec = 0.0_dp
+        tb%cdec(1:m) = c(1:m)
+        tb%pdec(1:m) = tb%p
         zc(1:mp) = 0.0_dp
         cc(1:mp) = 0.0_dp
         do i0 = 1, n, ZBLOCK
@@ -637,7 +654,7 @@ contains
             real(dp) :: vk(MAX_ARMS), c(MAX_ARMS), c0(MAX_ARMS), cw(MAX_ARMS), cg(MAX_ARMS)
             real(dp) :: zi(MAX_ARMS), czs(MAX_ARMS), czt(MAX_ARMS)
             real(dp) :: wacc(CHUNK), facc(CHUNK), marg(CHUNK), fv(CHUNK)
-            real(dp) :: g, gw, f, fval, gs, gt, gi, gp, lbm, lbf
+            real(dp) :: g, gw, f, fval, gs, gt, gi, gp, lbm, lbf, ubw, ubf
             integer :: pos(CHUNK), a, j0, jt, nj, nt, jj, k, t, len, lim, j1
 
             ! First step: w linear from the compression before s to g.
@@ -687,10 +704,9 @@ contains
                     ! Bounds over the chunk's sites: each arm's term of W and
                     ! F is monotone in j, so it lies between its values at
                     ! the chunk's ends; the rest is tabulated per window.
-                    lbm = (1.0_dp - tb%c1) * d + tb%bsmin(a + j0) &
-                        - end_bound(m, cw(1:m), tb%epow(:, j0 - 1), tb%epow(:, j0 + CHUNK - 2))
-                    lbf = tb%ginf * d + tb%asmin(a + j0) &
-                        - end_bound(m, cg(1:m), tb%epow(:, j0), tb%epow(:, j0 + CHUNK - 1))
+                    call chunk_bounds(tb, j0, cw(1:m), cg(1:m), ubw, ubf)
+                    lbm = (1.0_dp - tb%c1) * d + tb%bsmin(a + j0) - ubw
+                    lbf = tb%ginf * d + tb%asmin(a + j0) - ubf
                     if (lbm > tau .and. lbf > tauf) then
                         ! Every site in contact, none clipped, no margin to
                         ! list: summed in closed form with the range.
