@@ -80,8 +80,16 @@
 !> with them).
 !>
 !> Status: 0 ok, 1 bad sizes, 2 bad parameters, 3 a lane whose steady
-!> state did not converge in MAX_PASSES passes (its passes entry is
-!> negative; the other lanes are valid).
+!> state did not converge in MAX_PASSES passes, or whose Newton steps
+!> alternate between two contact sets (its passes entry is negative; the
+!> other lanes are valid).  The alternation is not a failure of the
+!> solver: the pass map is discontinuous where a site changes between
+!> contact and free (the contact step ramps w linearly, the free step
+!> follows the free dynamics, so the arms differ), and in rare cases the
+!> fixed point of each of two contact sets differing by one site lies in
+!> the other's region: no exact periodic state exists (found on the
+!> benchmark grid for 6 of 2048 cases of the fitted 27-arm rubber and 1 of
+!> 2048 for 3 arms with a dashpot; never for the 10-arm material).
 module pyfric_prony
     use, intrinsic :: ieee_arithmetic, only: ieee_support_underflow_control, &
                                              ieee_set_underflow_mode
@@ -110,7 +118,7 @@ module pyfric_prony
     !> call for its arm count and profile length (m, n) and reused by every
     !> lane.
     type :: lane_workspace
-        integer, allocatable :: runs(:), runs_y(:)            ! (n)
+        integer, allocatable :: runs(:), runs_y(:), runs_z(:) ! (n)
         real(dp), allocatable :: y(:, :), t(:, :)             ! (0:ms-1, m+1)
         real(dp), allocatable :: jac(:, :)                    ! (m+1, m+1)
     end type lane_workspace
@@ -122,7 +130,7 @@ contains
         type(speed_tables), intent(in) :: tb
         type(lane_workspace), intent(out) :: ws
 
-        allocate(ws%runs(tb%n), ws%runs_y(tb%n), ws%y(0:tb%ms - 1, tb%m + 1))
+        allocate(ws%runs(tb%n), ws%runs_y(tb%n), ws%runs_z(tb%n), ws%y(0:tb%ms - 1, tb%m + 1))
         allocate(ws%t(0:tb%ms - 1, tb%m + 1), ws%jac(tb%m + 1, tb%m + 1))
     end subroutine new_workspace
 
@@ -233,7 +241,8 @@ contains
         real(dp) :: x0(0:MAX_ARMS), x(0:MAX_ARMS), r(0:MAX_ARMS), dl(0:MAX_ARMS)
         real(dp) :: rowscale(MAX_ARMS + 1), rhs(MAX_ARMS + 1), gtot(2, 0:MAX_ARMS)
         real(dp) :: gmax, step, tau, mg, mf, cmarg(MAX_CRIT)
-        integer :: clip(MAX_CLIP), clip_y(MAX_CLIP), ncrit, csite(MAX_CRIT), ckind(MAX_CRIT)
+        integer :: clip(MAX_CLIP), clip_y(MAX_CLIP), clip_z(MAX_CLIP)
+        integer :: ncrit, csite(MAX_CRIT), ckind(MAX_CRIT), nrun_z, nclip_z
         integer :: nrun, nrun_y, nclip, nclip_y, cols(MAX_ARMS + 1), piv(MAX_ARMS + 1)
         integer :: ns, m, i, j
         logical :: ok
@@ -251,6 +260,8 @@ contains
         passes = 0
         nrun_y = -1
         nclip_y = -2
+        nrun_z = -1
+        nclip_z = -2
         ns = 0
         ok = .true.
         do
@@ -260,6 +271,16 @@ contains
             passes = passes + 1
             if (.not. (periodic .and. gmax > 0.0_dp)) return
             if (.not. same_sets()) then
+                ! Back to the set before the last: the Newton steps of two
+                ! sets lead to each other (each set's fixed point lies in
+                ! the other's region; the pass map is discontinuous across
+                ! a contact boundary) and would alternate forever: no
+                ! periodic state exists for this case.
+                if (set_before_last()) exit
+                nrun_z = nrun_y
+                if (nrun_y > 0) ws%runs_z(1:nrun_y) = ws%runs_y(1:nrun_y)
+                nclip_z = nclip_y
+                if (nclip_y > 0) clip_z(1:nclip_y) = clip_y(1:nclip_y)
                 ! A new contact set: the pass map of this one.
                 call pass_derivatives(tb, pr, nrun, ws%runs(1:nrun), max(nclip, 0), clip, &
                                       ws%runs(nrun) < 0, ns, cols(1:m + 1), ws%y, &
@@ -316,6 +337,13 @@ contains
             sets_kept = listed_sites_kept(tb, nrun, ws%runs(1:nrun), ncrit, csite, ckind, &
                                           cmarg, dl(0:m), gmax)
         end function sets_kept
+
+        logical function set_before_last()
+            set_before_last = nrun == nrun_z .and. nclip == nclip_z
+            if (set_before_last) set_before_last = all(ws%runs(1:nrun) == ws%runs_z(1:nrun))
+            if (set_before_last .and. nclip > 0) &
+                set_before_last = all(clip(1:nclip) == clip_z(1:nclip))
+        end function set_before_last
 
         logical function same_sets()
             same_sets = nrun == nrun_y .and. nclip == nclip_y

@@ -135,9 +135,10 @@ module pyfric_prony_runs
         ! whole m x n tables cost more in memory traffic than stepping
         ! from the nearest checkpoint (z_at, r_at: the same operations, so
         ! the same bits).
-        real(dp), allocatable :: zk(:, :)     ! Z at the checkpoints, (m, 0:nck)
-        real(dp), allocatable :: cz(:, :)     ! prefix sums of Z to the site before, (m, 0:nck)
-        real(dp), allocatable :: rk(:, :)     ! slopes filtered backwards, (m, 0:nck + 1)
+        ! (arms padded by zeros to whole vectors, mp = 8 ceil(m/8))
+        real(dp), allocatable :: zk(:, :)     ! Z at the checkpoints, (mp, 0:nck)
+        real(dp), allocatable :: cz(:, :)     ! prefix sums of Z to the site before, (mp, 0:nck)
+        real(dp), allocatable :: rk(:, :)     ! slopes filtered backwards, (mp, 0:nck + 1)
         real(dp), allocatable :: cdec(:), pdec(:)   ! e_k and p_k for the recursions, 0-padded to whole vectors
         real(dp), allocatable :: fz(:), wz(:) ! FZ, WZ (n + CHUNK, zero beyond n)
         real(dp), allocatable :: bsmin(:), asmin(:)   ! the contact chunks' bounds (n + CHUNK)
@@ -169,54 +170,63 @@ contains
     !> Z(:, i) and CZ(:, i - 1) (the arms' zero-state response to the
     !> profile at site i and its prefix sum to the site before), stepped
     !> from the checkpoint at or before i.
-    pure subroutine z_at(tb, pr, i, z, czm1)
+    pure subroutine z_at(tb, pr, i, zl, cl)
         type(speed_tables), intent(in) :: tb
         type(profile_tables), intent(in) :: pr
         integer, intent(in) :: i
-        real(dp), intent(out) :: z(tb%m), czm1(tb%m)
-        real(dp) :: dz, zl(MAX_STATE), cl(MAX_STATE)
-        integer :: l, c, mp
+        real(dp), intent(out) :: zl(MAX_STATE), cl(MAX_STATE)   ! Z(:, i), CZ(:, i - 1) in 1:m
+        real(dp) :: dz
+        integer :: l, c, mp, i0
 
         mp = size(tb%cdec)
         c = (i - 1) / ZSTEP
-        zl(1:mp) = 0.0_dp
-        cl(1:mp) = 0.0_dp
-        zl(1:tb%m) = tb%zk(:, c)
-        cl(1:tb%m) = tb%cz(:, c)
-        do l = 1 + ZSTEP * c + 1, i
+        i0 = 1 + ZSTEP * c
+        if (i == i0) then
+            ! (an addition, not a copy: gcc turns copy loops into calls)
+            zl(1:mp) = tb%zk(:, c) + 0.0_dp
+            cl(1:mp) = tb%cz(:, c) + 0.0_dp
+            return
+        end if
+        dz = pr%zs(i0) - pr%zs(i0 + 1)
+        cl(1:mp) = tb%cz(:, c) + tb%zk(:, c)
+        zl(1:mp) = tb%cdec * tb%zk(:, c) - tb%pdec * dz
+        do l = i0 + 2, i
             dz = pr%zs(l - 1) - pr%zs(l)
             cl(1:mp) = cl(1:mp) + zl(1:mp)
             zl(1:mp) = tb%cdec * zl(1:mp) - tb%pdec * dz
         end do
-        z = zl(1:tb%m)
-        czm1 = cl(1:tb%m)
     end subroutine z_at
 
     !> R(:, i) (1 <= i <= n + 1), stepped back from the checkpoint at or
     !> after i.
-    pure subroutine r_at(tb, pr, i, rv)
+    pure subroutine r_at(tb, pr, i, rl)
         type(speed_tables), intent(in) :: tb
         type(profile_tables), intent(in) :: pr
         integer, intent(in) :: i
-        real(dp), intent(out) :: rv(tb%m)
-        real(dp) :: rl(MAX_STATE)
+        real(dp), intent(out) :: rl(MAX_STATE)     ! in 1:m
         integer :: l, c, ic, mp
 
         mp = size(tb%cdec)
-        rl(1:mp) = 0.0_dp
-        if (i <= tb%n) then
-            c = (i - 1 + ZSTEP - 1) / ZSTEP
-            ic = 1 + ZSTEP * c
-            if (ic > tb%n) then
-                ic = tb%n + 1      ! past the last checkpoint: from R(n + 1) = 0
-            else
-                rl(1:tb%m) = tb%rk(:, c)
-            end if
-            do l = ic - 1, i, -1
-                rl(1:mp) = pr%ss(l) + tb%cdec * rl(1:mp)
-            end do
+        if (i > tb%n) then
+            rl(1:mp) = 0.0_dp
+            return
         end if
-        rv = rl(1:tb%m)
+        c = (i - 1 + ZSTEP - 1) / ZSTEP
+        ic = 1 + ZSTEP * c
+        if (ic > tb%n) then
+            ! past the last checkpoint: from R(n + 1) = 0
+            rl(1:mp) = pr%ss(tb%n)
+            ic = tb%n
+        else if (ic == i) then
+            rl(1:mp) = tb%rk(:, c) + 0.0_dp
+            return
+        else
+            rl(1:mp) = pr%ss(ic - 1) + tb%cdec * tb%rk(:, c)
+            ic = ic - 1
+        end if
+        do l = ic - 1, i, -1
+            rl(1:mp) = pr%ss(l) + tb%cdec * rl(1:mp)
+        end do
     end subroutine r_at
 
     !> Upper bounds of W(j) = sum_k cw_k e_k**j over j = j0 - 1 .. j0 +
@@ -306,9 +316,9 @@ contains
             allocate(tb%epow(m, 0:NTAB + CHUNK), tb%em1pow(m, 0:NTAB), tb%te(0:NTAB + CHUNK, m))
             allocate(tb%kfirst(0:NTAB), tb%xp(0:m, 0:m, 0:tb%nb - 1), tb%wt(NTAB + CHUNK, 0:m))
             allocate(tb%xq(0:tb%ms - 1, 0:m, tb%nq), tb%wtmin(NBLOCK, 0:m))
-            allocate(tb%zk(m, 0:(n - 1) / ZSTEP), tb%cz(m, 0:(n - 1) / ZSTEP))
-            allocate(tb%rk(m, 0:(n - 1) / ZSTEP + 1), tb%cdec(8 * ((m + 7) / 8)))
-            allocate(tb%pdec(8 * ((m + 7) / 8)))
+            k = 8 * ((m + 7) / 8)
+            allocate(tb%zk(k, 0:(n - 1) / ZSTEP), tb%cz(k, 0:(n - 1) / ZSTEP))
+            allocate(tb%rk(k, 0:(n - 1) / ZSTEP + 1), tb%cdec(k), tb%pdec(k))
             allocate(tb%fz(n + CHUNK), tb%wz(n + CHUNK), tb%bsmin(n + CHUNK), tb%asmin(n + CHUNK))
             allocate(tb%pf(2, 0:n), tb%pfs(2, 0:n))
         end if
@@ -416,13 +426,14 @@ contains
         ! its force and free-compression sums (the module comment).
         ! In blocks of ZBLOCK sites: the recursion vectorised over the arms,
         ! then FZ and WZ vectorised over the block's sites (arms in order).
-        mp = m
+        ! (the recursions over the arms padded to whole vectors)
+        mp = size(tb%cdec)
+        c(1:mp) = 0.0_dp
+        pp(1:mp) = 0.0_dp
         c(1:m) = 1.0_dp + tb%em1
         pp(1:m) = tb%p
-        tb%cdec = 0.0_dp
-        tb%pdec = 0.0_dp
-        tb%cdec(1:m) = c(1:m)
-        tb%pdec(1:m) = tb%p
+        tb%cdec = c(1:mp)
+        tb%pdec = pp(1:mp)
         zc(1:mp) = 0.0_dp
         cc(1:mp) = 0.0_dp
         do i0 = 1, n, ZBLOCK
@@ -438,7 +449,7 @@ contains
                     end do
                 end if
                 if (mod(i - 1, ZSTEP) == 0) then
-                    do k = 1, m
+                    do k = 1, size(tb%cdec)
                         tb%zk(k, (i - 1) / ZSTEP) = zc(k)
                         tb%cz(k, (i - 1) / ZSTEP) = cc(k)
                     end do
@@ -464,7 +475,11 @@ contains
             do k = 1, mp
                 zc(k) = pr%ss(i) + c(k) * zc(k)
             end do
-            if (mod(i - 1, ZSTEP) == 0) tb%rk(:, (i - 1) / ZSTEP) = zc(1:m)
+            if (mod(i - 1, ZSTEP) == 0) then
+                do k = 1, mp
+                    tb%rk(k, (i - 1) / ZSTEP) = zc(k)
+                end do
+            end if
         end do
         ! The contact chunks' bounds (lane_pass): the parts of a site's
         ! test margin and force that do not depend on d or the run,
@@ -652,7 +667,7 @@ contains
         !> the run and x in the state at its last site.
         subroutine contact_run()
             real(dp) :: vk(MAX_ARMS), c(MAX_ARMS), c0(MAX_ARMS), cw(MAX_ARMS), cg(MAX_ARMS)
-            real(dp) :: zi(MAX_ARMS), czs(MAX_ARMS), czt(MAX_ARMS)
+            real(dp) :: zi(MAX_STATE), czs(MAX_STATE), czt(MAX_STATE)
             real(dp) :: wacc(CHUNK), facc(CHUNK), marg(CHUNK), fv(CHUNK)
             real(dp) :: g, gw, f, fval, gs, gt, gi, gp, lbm, lbf, ubw, ubf
             integer :: pos(CHUNK), a, j0, jt, nj, nt, jj, k, t, len, lim, j1
@@ -679,7 +694,7 @@ contains
                 frec(s) = f
                 crec(s) = 1
             end if
-            call z_at(tb, pr, s, zi(1:m), czs(1:m))
+            call z_at(tb, pr, s, zi, czs)
             c0(1:m) = vk(1:m) - zi(1:m)
             c(1:m) = c0(1:m)
             a = s
@@ -776,7 +791,7 @@ contains
             t = a + jt
             len = t - s
             gt = d - pr%zs(t)
-            call z_at(tb, pr, t, zi(1:m), czt(1:m))
+            call z_at(tb, pr, t, zi, czt)
             vk(1:m) = tb%te(jt, :) * c(1:m) + zi(1:m)
             if (len > 0) then
                 call powers(tb, len, cw(1:m), cg(1:m))
@@ -806,7 +821,7 @@ contains
             integer, intent(in) :: a, jb, je
             real(dp), intent(in) :: c(MAX_ARMS)
             real(dp) :: eb(MAX_ARMS), el(MAX_ARMS), eml(MAX_ARMS), dum(MAX_ARMS)
-            real(dp) :: geo(MAX_ARMS), rq(MAX_ARMS), cg(MAX_ARMS), r1(MAX_ARMS), r2(MAX_ARMS)
+            real(dp) :: geo(MAX_ARMS), rq(MAX_ARMS), cg(MAX_ARMS), r1(MAX_STATE), r2(MAX_STATE)
             integer :: i1, i2, ln
 
             i1 = a + jb
@@ -815,8 +830,8 @@ contains
             call powers(tb, jb, eb(1:m), dum(1:m))
             call powers(tb, ln, el(1:m), eml(1:m))
             geo(1:m) = eb(1:m) * merge(eml(1:m) / tb%em1, real(ln, dp), tb%em1 < 0.0_dp)
-            call r_at(tb, pr, i1, r1(1:m))
-            call r_at(tb, pr, i2 + 1, r2(1:m))
+            call r_at(tb, pr, i1, r1)
+            call r_at(tb, pr, i2 + 1, r2)
             rq(1:m) = eb(1:m) * (r1(1:m) - el(1:m) * r2(1:m))
             cg(1:m) = tb%gk * c(1:m)
             psk = psk + ((tb%ginf * (ln * d - range_sum(pr%pz, i1 - 1, i2)) &
@@ -977,7 +992,7 @@ contains
         real(dp), intent(inout) :: t(0:tb%ms - 1, tb%m + 1)     ! workspace
         real(dp) :: ep(0:MAX_STATE - 1), ep1a(0:MAX_STATE - 1), em(0:MAX_ARMS), ep1(MAX_ARMS)
         real(dp) :: e(MAX_ARMS), sk(MAX_ARMS), qk(MAX_ARMS), as(MAX_ARMS), aq(MAX_ARMS)
-        real(dp) :: ej(MAX_ARMS), dum(MAX_ARMS), r1(MAX_ARMS), r2(MAX_ARMS)
+        real(dp) :: ej(MAX_ARMS), dum(MAX_ARMS), r1(MAX_STATE), r2(MAX_STATE)
         real(dp) :: tw, bs, bq, eta_s, eta_q, g1, g2
         integer :: ir, len, k, m, i, j, c, s, ic, jj, nkeep, ms, np, ip, list(40)
 
@@ -1004,8 +1019,8 @@ contains
                 call powers(tb, len, ep(1:m), em(1:m))
                 call powers(tb, len - 1, ep1(1:m), dum(1:m))
                 sk(1:m) = merge(em(1:m) / tb%em1, real(len, dp), tb%em1 < 0.0_dp)
-                call r_at(tb, pr, s, r1(1:m))
-                call r_at(tb, pr, s + len, r2(1:m))
+                call r_at(tb, pr, s, r1)
+                call r_at(tb, pr, s + len, r2)
                 qk(1:m) = r1(1:m) - ep(1:m) * r2(1:m)
                 eta_s = tb%eta_dt
                 eta_q = tb%eta_dt * pr%ss(s)
