@@ -4,16 +4,49 @@ Both on the 32 x 64 (d x v) grid of bench_chain, N = 5000, in the same
 run.  The material has 10 Maxwell arms one decade apart (1e-7 to 100 s,
 G_k = G_inf = 1 MPa), so that every speed of the grid (dt = 1e-7 to 1 s)
 meets fast, slow and frozen arms.  Target (issue 12): the exact periodic
-steady state at most 20x the Kelvin kernel.  Also reported: one pass per
-case (the single-asperity mode, no fixed point), to tell the cost of a
-pass from the number of Newton passes.
+steady state at most 20x the Kelvin kernel.  Also reported: the passes
+per case (a Newton step is accepted without a confirming pass when the
+pass proves its contact set unchanged), one pass per case (the
+single-asperity mode, no fixed point), and the fitted real rubber
+(pyfric.datasets' DMA master curve, 27 arms over 26 decades), whose grid
+has a few cases without an exact periodic state (the kernel reports
+them; their count is printed).
+
+The machine is shared: rounds alternate between the kernels and the best
+of each is kept, in wall time and in process (CPU) time, which leaves out
+the time other processes hold the core.
 """
 
-import numpy as np
-from _timing import best_time, row
+import time
 
-from pyfric import Material, PronyMaterial, contact, prony_contact, surface
-from pyfric._kernels import prony_grid
+import numpy as np
+from _timing import row
+
+from pyfric import Material, PronyMaterial, datasets, prony_contact, surface
+from pyfric._kernels import chain_lanes, prony_grid
+
+
+def _one_round(func, clock, min_time=0.3):
+    count = 0
+    start = clock()
+    while True:
+        func()
+        count += 1
+        elapsed = clock() - start
+        if elapsed >= min_time:
+            return elapsed / count
+
+
+def _interleaved(funcs, rounds):
+    """Best time of each function, wall and CPU, over alternating rounds."""
+    for func in funcs.values():
+        func()                                      # warm-up
+    best = {name: [np.inf, np.inf] for name in funcs}
+    for _ in range(rounds):
+        for name, func in funcs.items():
+            for k, clock in enumerate((time.perf_counter, time.process_time)):
+                best[name][k] = min(best[name][k], _one_round(func, clock))
+    return best
 
 
 def main():
@@ -26,24 +59,59 @@ def main():
     updates = n * nd * nv
     arms = 10
     rubber = PronyMaterial(1e6, np.full(arms, 1e6), np.logspace(-7, 2, arms))
+    freq, e_storage, e_loss = datasets.dma_master_curve()
+    fitted = PronyMaterial.fit(freq, e_storage, e_loss, modulus="young")
+    kelvin = Material(10e6, 1e4)
 
-    t_kelvin = best_time(lambda: contact.steady_state(z0, dx, d, v, Material(10e6, 1e4)),
-                         repeat=5)
-    t_prony = best_time(lambda: contact.steady_state(z0, dx, d, v, rubber), repeat=3)
-    t_pass = best_time(lambda: contact.steady_state(z0, dx, d, v, rubber, periodic=False),
-                       repeat=3)
-    passes = prony_grid(z0=z0, dx=dx, periodic=1, d=d, v=v,
-                        **prony_contact._check(rubber, None, True))[4]
+    def prony(mat, periodic=1):
+        return prony_grid(z0=z0, dx=dx, periodic=periodic, d=d, v=v,
+                          **prony_contact._check(mat, None, periodic == 1))
+
+    lane_d = np.tile(d, nv)
+    lane_v = np.repeat(np.arange(1, nv + 1, dtype=np.int32), nd)
+
+    def kelvin_grid():
+        # the isothermal Kelvin kernel alone (contact.steady_state minus its
+        # Python wrapping, as prony_grid is called here)
+        return chain_lanes(z0=z0, dx=dx, periodic=1, v=v, d=lane_d, lane_v=lane_v,
+                          shear_modulus=kelvin.shear_modulus, viscosity=kelvin.viscosity,
+                          heat_coef=0.0, ambient=1)
+
+    best = _interleaved({
+        "kelvin": kelvin_grid,
+        "prony": lambda: prony(rubber),
+        "pass": lambda: prony(rubber, periodic=0),
+        "fitted": lambda: prony(fitted),
+    }, rounds=3)
+    passes = prony(rubber)[4]
+    fit_out = prony(fitted)
+    fit_passes = fit_out[4]
+    fit_arms = prony_contact._check(fitted, None, True)["m"]
+
+    def ns(name, k=0):
+        return best[name][k] / updates * 1e9
+
+    def ratio(name, k=0):
+        return best[name][k] / best["kelvin"][k]
 
     print(f"Prony chain, {arms} arms ({nd} x {nv} grid, N = {n}, single thread)")
-    row("Kelvin kernel, isothermal (baseline)", t_kelvin / updates * 1e9, "ns/site update")
-    row("Prony steady state", t_prony / updates * 1e9, "ns/site update")
-    row("Prony steady state, per arm", t_prony / updates / arms * 1e9, "ns/site update/arm")
-    row("ratio to the Kelvin kernel (target <= 20)", t_prony / t_kelvin, "x")
-    row("Newton passes per case, mean", float(passes.mean()), "passes")
-    row("Newton passes per case, max", float(passes.max()), "passes")
-    row("one pass per case (single-asperity mode)", t_pass / updates * 1e9, "ns/site update")
-    row("one pass, ratio to the Kelvin kernel", t_pass / t_kelvin, "x")
+    row("Kelvin kernel, isothermal (baseline)", ns("kelvin"), "ns/site update")
+    row("Prony steady state", ns("prony"), "ns/site update")
+    row("Prony steady state, per arm", ns("prony") / arms, "ns/site update/arm")
+    row("ratio to the Kelvin kernel (target <= 20)", ratio("prony"), "x")
+    row("ratio to the Kelvin kernel, CPU time", ratio("prony", 1), "x")
+    row("passes per case, mean", float(np.abs(passes).mean()), "passes")
+    row("passes per case, max", float(np.abs(passes).max()), "passes")
+    row("cases done in one pass", float(np.mean(passes == 1)), "fraction")
+    row("one pass per case (single-asperity mode)", ns("pass"), "ns/site update")
+    row("one pass, ratio to the Kelvin kernel", ratio("pass"), "x")
+    print(f"Fitted rubber (DMA master curve, {fit_arms} arms over 26 decades), same grid")
+    row("steady state", ns("fitted"), "ns/site update")
+    row("steady state, per arm", ns("fitted") / fit_arms, "ns/site update/arm")
+    row("ratio to the Kelvin kernel", ratio("fitted"), "x")
+    row("ratio to the Kelvin kernel, CPU time", ratio("fitted", 1), "x")
+    row("passes per case, mean", float(np.abs(fit_passes).mean()), "passes")
+    row("cases without a periodic state (status 3)", float(np.sum(fit_passes < 0)), "cases")
 
 
 if __name__ == "__main__":

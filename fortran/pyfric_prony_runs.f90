@@ -1044,8 +1044,13 @@ contains
                     c = cols(j)
                     tw = y(0, j)
                     if (c == 0) tw = tw + 1.0_dp
-                    g1 = arm_sum(m, as(1:m), y(1:m, j))
-                    g2 = arm_sum(m, aq(1:m), y(1:m, j))
+                    ! (sums in order of k; the columns' chains overlap)
+                    g1 = 0.0_dp
+                    g2 = 0.0_dp
+                    do k = 1, m
+                        g1 = g1 + as(k) * y(k, j)
+                        g2 = g2 + aq(k) * y(k, j)
+                    end do
                     if (c > 0) then
                         g1 = g1 + as(c)
                         g2 = g2 + aq(c)
