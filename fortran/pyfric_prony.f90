@@ -97,7 +97,7 @@ module pyfric_prony
     use pyfric_prony_free, only: free_increment
     use pyfric_prony_runs, only: NTAB, CHUNK, MAX_ARMS, MAX_CLIP, MAX_CRIT, speed_tables, &
                                  profile_tables, build_profile, build_tables, lane_pass, &
-                                 arm_sum, fixed_sum, pass_derivatives, listed_sites_kept
+                                 arm_sum, fixed_sum, pass_derivatives, step_check
     implicit none
     private
 
@@ -239,7 +239,7 @@ contains
         real(dp), intent(inout) :: wrec(:), frec(:)
         integer, intent(inout) :: crec(:)
         real(dp) :: x0(0:MAX_ARMS), x(0:MAX_ARMS), r(0:MAX_ARMS), dl(0:MAX_ARMS)
-        real(dp) :: rowscale(MAX_ARMS + 1), rhs(MAX_ARMS + 1), gtot(2, 0:MAX_ARMS)
+        real(dp) :: rowscale(MAX_ARMS + 1), rhs(MAX_ARMS + 1), dtot(2)
         real(dp) :: gmax, step, tau, mg, mf, cmarg(MAX_CRIT)
         integer :: clip(MAX_CLIP), clip_y(MAX_CLIP), clip_z(MAX_CLIP)
         integer :: ncrit, csite(MAX_CRIT), ckind(MAX_CRIT), nrun_z, nclip_z
@@ -282,9 +282,8 @@ contains
                 nclip_z = nclip_y
                 if (nclip_y > 0) clip_z(1:nclip_y) = clip_y(1:nclip_y)
                 ! A new contact set: the pass map of this one.
-                call pass_derivatives(tb, pr, nrun, ws%runs(1:nrun), max(nclip, 0), clip, &
-                                      ws%runs(nrun) < 0, ns, cols(1:m + 1), ws%y, &
-                                      gtot(:, 0:m), ws%t)
+                call pass_derivatives(tb, nrun, ws%runs(1:nrun), ws%runs(nrun) < 0, ns, &
+                                      cols(1:m + 1), ws%y, ws%t)
                 do i = 1, ns
                     ws%jac(i, 1:ns) = ws%y(cols(i), 1:ns)
                 end do
@@ -314,8 +313,7 @@ contains
             if (.not. record .and. nclip >= 0) then
                 if (sets_kept()) then
                     ! The same affine map at x0 + dl: its fixed point.
-                    tot(1) = tot(1) + arm_sum(m + 1, gtot(1, 0:m), dl(0:m))
-                    tot(2) = tot(2) + arm_sum(m + 1, gtot(2, 0:m), dl(0:m))
+                    tot(1:2) = tot(1:2) + dtot
                     return
                 end if
             end if
@@ -331,11 +329,15 @@ contains
         !> (|dl|, kf |dl|), or the step is below the listing threshold tau
         !> (so no unlisted margin can be crossed) and no listed margin
         !> changes by as much as itself.
+        !> (dtot: the totals' change over the step, when kept.)
         logical function sets_kept()
-            sets_kept = 2.0_dp * step < mg .and. 2.0_dp * tb%kf * step < mf
-            if (sets_kept .or. ncrit < 0 .or. .not. SAFETY * step < tau) return
-            sets_kept = listed_sites_kept(tb, nrun, ws%runs(1:nrun), ncrit, csite, ckind, &
-                                          cmarg, dl(0:m), gmax)
+            logical :: bounded
+
+            sets_kept = .false.
+            bounded = 2.0_dp * step < mg .and. 2.0_dp * tb%kf * step < mf
+            if (.not. bounded .and. (ncrit < 0 .or. .not. SAFETY * step < tau)) return
+            call step_check(tb, pr, nrun, ws%runs(1:nrun), nclip, clip, ncrit, csite, ckind, &
+                            cmarg, dl(0:m), gmax, .not. bounded, sets_kept, dtot)
         end function sets_kept
 
         logical function set_before_last()
@@ -583,7 +585,7 @@ contains
         type(speed_tables) :: tb
         type(profile_tables) :: pr
         real(dp) :: tot(4), wdum(1), fdum(1), mg, mf
-        real(dp) :: x(0:m), rs(0:m), ys(0:8 * ((m + 8) / 8) - 1, 0:m), gtot(2, 0:m)
+        real(dp) :: x(0:m), rs(0:m), ys(0:8 * ((m + 8) / 8) - 1, 0:m)
         real(dp) :: ts(0:8 * ((m + 8) / 8) - 1, 0:m)
         integer :: perm(m), sidx(0:m), cols(m + 1), cdum(1), clip(MAX_CLIP)
         integer :: nrun, nclip, ns, ncrit, csite(MAX_CRIT), ckind(MAX_CRIT)
@@ -604,8 +606,7 @@ contains
         call lane_pass(tb, pr, d, 0.0_dp, x, rs, tot, nrun, runs(2:), mg, mf, nclip, clip, &
                        ncrit, csite, ckind, cmarg, .false., wdum, fdum, cdum)
         runs(1) = nrun
-        call pass_derivatives(tb, pr, nrun, runs(2:nrun + 1), max(nclip, 0), clip, .true., &
-                              ns, cols, ys, gtot, ts)
+        call pass_derivatives(tb, nrun, runs(2:nrun + 1), .true., ns, cols, ys, ts)
         r(sidx) = rs
         y(sidx, sidx) = ys(0:m, :)
     end subroutine prony_pass

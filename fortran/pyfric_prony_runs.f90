@@ -48,7 +48,7 @@ module pyfric_prony_runs
 
     public :: profile_tables, build_profile, speed_tables, build_tables, lane_pass
     public :: NTAB, CHUNK, MAX_ARMS, MAX_STATE, MAX_CLIP, MAX_CRIT, CRIT_TEST, CRIT_FORCE
-    public :: NEGLIGIBLE, arm_sum, fixed_sum, pass_derivatives, listed_sites_kept
+    public :: NEGLIGIBLE, arm_sum, fixed_sum, pass_derivatives, step_check
 
     ! Steps covered by one table (e_k**j, the w row of E**j): a longer
     ! contact run re-anchors its constants every NTAB sites, a longer free
@@ -84,9 +84,6 @@ module pyfric_prony_runs
     ! An arm whose factor e_k**j is below this leaves a contact run's
     ! sums: its term is below 2**-64 of G_k times the run's constant.
     real(dp), parameter :: NEGLIGIBLE = 2.0_dp**(-64)
-    integer :: iota_i
-    ! Positions within a chunk.
-    integer, parameter :: IOTA(CHUNK) = [(iota_i, iota_i = 1, CHUNK)]
 
     !> The profile in visiting order and sums over it (build_profile).
     type :: profile_tables
@@ -957,44 +954,29 @@ contains
     ! A pass's derivatives with respect to its start state
     ! ------------------------------------------------------------------
 
-    !> Derivatives of one pass with the given runs with respect to its
-    !> start state x0 (docs/model.md section 8: for fixed contact and
-    !> clipped sites a pass is affine in x0):
-    !>  - y(:, 1:ns), the columns cols(1:ns) of Y = P - I that the Newton
-    !>    step needs (module comment): with full, every column (w's too);
-    !>    otherwise the arms', those that have forgotten x0 by the end of a
-    !>    first contact run being dropped after it;
-    !>  - gtot(1:2, 0:m) = d(sum f)/dx0 and d(sum f*slope)/dx0 for every
-    !>    component (the dropped arms' from the first run, where they act;
-    !>    w's only with full).
-    !> T = I + Y is the derivative of the state, and a run whose linear
-    !> part is M takes Y to M Y + (M - I):
-    !>   contact run of len sites from site s: the first step takes w_old
-    !>   from T's w row, then w = g (w row of T zero) and each arm decays
-    !>   by e_k,
+    !> The columns cols(1:ns) of Y = P - I of one pass with the given runs
+    !> (docs/model.md section 8: for fixed contact sites a pass is affine in
+    !> its start state x0) that the Newton step needs (pyfric_prony.f90):
+    !> with full, every column (w's too); otherwise the arms', those that
+    !> have forgotten x0 by the end of a first contact run being dropped
+    !> after it.  T = I + Y is the derivative of the state, and a run whose
+    !> linear part is M takes Y to M Y + (M - I):
+    !>   contact run of len sites: the first step takes w_old from T's w
+    !>   row, then w = g (w row of T zero) and each arm decays by e_k,
     !>     T_k <- e_k**len T_k + e_k**(len-1) a_k T_w;
-    !>   the strains' derivatives are dv_k = e_k T_k + (p_k - e_k) T_w at s
-    !>   and e_k**j dv_k j sites on, so its forces contribute
-    !>     d(sum f)       = -eta_p/dt T_w      - sum_k G_k S_k dv_k,
-    !>     d(sum f slope) = -eta_p/dt T_w sl_s - sum_k G_k Q_k dv_k,
-    !>   S_k = sum_j e_k**j and Q_k = sum_j e_k**j sl_s+j over its unclipped
-    !>   sites: closed forms ((e_k**len - 1)/(e_k - 1), R_k,s - e_k**len
-    !>   R_k,s+len) less the clipped sites' terms;
-    !>   free run of len sites: T <- E**len T, by binary powers.
-    pure subroutine pass_derivatives(tb, pr, nrun, runs, nclip, clip, full, ns, cols, y, &
-                                     gtot, t)
+    !>   free run of len sites: T <- E**len T, by its pieces.
+    !> (The totals' derivatives, needed along one step only, are in
+    !> step_check.)
+    pure subroutine pass_derivatives(tb, nrun, runs, full, ns, cols, y, t)
         type(speed_tables), intent(in) :: tb
-        type(profile_tables), intent(in) :: pr
-        integer, intent(in) :: nrun, runs(nrun), nclip, clip(:)
+        integer, intent(in) :: nrun, runs(nrun)
         logical, intent(in) :: full
         integer, intent(out) :: ns, cols(tb%m + 1)
-        real(dp), intent(out) :: y(0:tb%ms - 1, tb%m + 1), gtot(2, 0:tb%m)
+        real(dp), intent(out) :: y(0:tb%ms - 1, tb%m + 1)
         real(dp), intent(inout) :: t(0:tb%ms - 1, tb%m + 1)     ! workspace
         real(dp) :: ep(0:MAX_STATE - 1), ep1a(0:MAX_STATE - 1), em(0:MAX_ARMS), ep1(MAX_ARMS)
-        real(dp) :: e(MAX_ARMS), sk(MAX_ARMS), qk(MAX_ARMS), as(MAX_ARMS), aq(MAX_ARMS)
-        real(dp) :: ej(MAX_ARMS), dum(MAX_ARMS), r1(MAX_STATE), r2(MAX_STATE)
-        real(dp) :: tw, bs, bq, eta_s, eta_q, g1, g2
-        integer :: ir, len, k, m, i, j, c, s, ic, jj, nkeep, ms, np, ip, list(40)
+        real(dp) :: dum(MAX_ARMS), tw
+        integer :: ir, len, m, i, j, c, k, nkeep, ms, np, ip, list(40)
 
         m = tb%m
         ms = tb%ms
@@ -1006,58 +988,13 @@ contains
             cols(1:m) = [(k, k = 1, m)]
         end if
         y = 0.0_dp
-        gtot = 0.0_dp
         ep(0:ms - 1) = 0.0_dp
         ep1a(0:ms - 1) = 0.0_dp
-        e(1:m) = tb%epow(:, 1)
-        s = 1
-        ic = 1
         do ir = 1, nrun
             len = runs(ir)
             if (len > 0) then
-                ! The run's force sums, then its clipped sites taken out.
                 call powers(tb, len, ep(1:m), em(1:m))
                 call powers(tb, len - 1, ep1(1:m), dum(1:m))
-                sk(1:m) = merge(em(1:m) / tb%em1, real(len, dp), tb%em1 < 0.0_dp)
-                call r_at(tb, pr, s, r1)
-                call r_at(tb, pr, s + len, r2)
-                qk(1:m) = r1(1:m) - ep(1:m) * r2(1:m)
-                eta_s = tb%eta_dt
-                eta_q = tb%eta_dt * pr%ss(s)
-                do while (ic <= nclip)
-                    if (clip(ic) >= s + len) exit
-                    jj = clip(ic) - s
-                    call powers(tb, jj, ej(1:m), dum(1:m))
-                    sk(1:m) = sk(1:m) - ej(1:m)
-                    qk(1:m) = qk(1:m) - ej(1:m) * pr%ss(clip(ic))
-                    if (jj == 0) then
-                        eta_s = 0.0_dp
-                        eta_q = 0.0_dp
-                    end if
-                    ic = ic + 1
-                end do
-                as(1:m) = tb%gk * sk(1:m) * e(1:m)
-                aq(1:m) = tb%gk * qk(1:m) * e(1:m)
-                bs = arm_sum(m, tb%gk * sk(1:m), tb%p - e(1:m))
-                bq = arm_sum(m, tb%gk * qk(1:m), tb%p - e(1:m))
-                do j = 1, ns
-                    c = cols(j)
-                    tw = y(0, j)
-                    if (c == 0) tw = tw + 1.0_dp
-                    ! (sums in order of k; the columns' chains overlap)
-                    g1 = 0.0_dp
-                    g2 = 0.0_dp
-                    do k = 1, m
-                        g1 = g1 + as(k) * y(k, j)
-                        g2 = g2 + aq(k) * y(k, j)
-                    end do
-                    if (c > 0) then
-                        g1 = g1 + as(c)
-                        g2 = g2 + aq(c)
-                    end if
-                    gtot(1, c) = gtot(1, c) - ((eta_s + bs) * tw + g1)
-                    gtot(2, c) = gtot(2, c) - ((eta_q + bq) * tw + g2)
-                end do
                 ! The run's factors per arm row (0 in the w row and padding).
                 ep(0) = 0.0_dp
                 ep1a(0) = 0.0_dp
@@ -1098,37 +1035,49 @@ contains
                     end do
                 end do
             end if
-            s = s + abs(runs(ir))
         end do
     end subroutine pass_derivatives
 
 
-    !> Whether a step dl of the start state changes none of the listed
-    !> margins (sites csite, kinds ckind, margins cmarg, in site order) by
-    !> as much as the margin: the change of each is exact (the pass is
-    !> affine for its runs), dl carried run by run as the state's change:
-    !>   contact run from s: dv_k = e_k dx_k + (p_k - e_k) dx_w; the test
-    !>   at site s + j + 1 moves by sum_k w1_k e_k**j dv_k, the force at
-    !>   s + j by -sum_k G_k e_k**j dv_k (less eta_p/dt dx_w at j = 0);
-    !>   after it dx = (0, e**(len-1) dv);
+    !> A step dl of the start state carried through the pass's runs as the
+    !> state's change (exact: the pass is affine for its runs):
+    !>   contact run from s: dv_k = e_k dx_k + (p_k - e_k) dx_w; the test at
+    !>   site s + j + 1 moves by sum_k w1_k e_k**j dv_k, the force at s + j
+    !>   by -sum_k G_k e_k**j dv_k (less eta_p/dt dx_w at j = 0); after it
+    !>   dx = (0, e**(len-1) dv);
     !>   free run entered at dx: the test j sites on moves by the w row of
     !>   E**j dx (the table wt, re-anchored every NTAB sites); after it
     !>   dx = E**len dx.
-    pure logical function listed_sites_kept(tb, nrun, runs, ncrit, csite, ckind, cmarg, dl, &
-                                            gmax) result(kept)
+    !> With check, kept says whether none of the listed margins (sites
+    !> csite, kinds ckind, margins cmarg, in site order) moves by as much as
+    !> itself, and the walk stops at the first that does.  If kept, dtot is
+    !> the change of the totals (sum f, sum f*slope) per 4 dx: a contact
+    !> run's forces move by -eta_p/dt dx_w - sum_k G_k S_k dv_k (and with the
+    !> slopes Q_k), S_k = sum_j e_k**j and Q_k = sum_j e_k**j sl_s+j over its
+    !> unclipped sites (pass_derivatives' closed forms).
+    pure subroutine step_check(tb, pr, nrun, runs, nclip, clip, ncrit, csite, ckind, cmarg, &
+                               dl, gmax, check, kept, dtot)
         type(speed_tables), intent(in) :: tb
-        integer, intent(in) :: nrun, runs(nrun), ncrit, csite(:), ckind(:)
+        type(profile_tables), intent(in) :: pr
+        integer, intent(in) :: nrun, runs(nrun), nclip, clip(:), ncrit, csite(:), ckind(:)
         real(dp), intent(in) :: cmarg(:), dl(0:tb%m), gmax
+        logical, intent(in) :: check
+        logical, intent(out) :: kept
+        real(dp), intent(out) :: dtot(2)
         real(dp) :: dx(0:MAX_ARMS), da(0:MAX_ARMS), dum(0:MAX_ARMS), dv(MAX_ARMS), e(MAX_ARMS)
-        real(dp) :: ej(MAX_ARMS), change
-        integer :: ir, len, s, t, ic, i, j, anchor, m
+        real(dp) :: ej(MAX_ARMS), ep(MAX_ARMS), em(MAX_ARMS), sk(MAX_ARMS), qk(MAX_ARMS)
+        real(dp) :: r1(MAX_STATE), r2(MAX_STATE), change, eta_s, eta_q
+        integer :: ir, len, s, t, ic, i, j, anchor, m, icl, jj
 
         m = tb%m
         kept = .false.
+        dtot = 0.0_dp
         e(1:m) = tb%epow(:, 1)
         dx(0:m) = dl
         ic = 1
+        icl = 1
         s = 1
+        if (.not. check) ic = ncrit + 1
         do ir = 1, nrun
             len = runs(ir)
             if (len > 0) then
@@ -1158,6 +1107,28 @@ contains
                     if (.not. changes_less(change, cmarg(ic))) return
                     ic = ic + 1
                 end do
+                ! the run's totals
+                call powers(tb, len, ep(1:m), em(1:m))
+                sk(1:m) = merge(em(1:m) / tb%em1, real(len, dp), tb%em1 < 0.0_dp)
+                call r_at(tb, pr, s, r1)
+                call r_at(tb, pr, s + len, r2)
+                qk(1:m) = r1(1:m) - ep(1:m) * r2(1:m)
+                eta_s = tb%eta_dt
+                eta_q = tb%eta_dt * pr%ss(s)
+                do while (icl <= nclip)
+                    if (clip(icl) > t) exit
+                    jj = clip(icl) - s
+                    call powers(tb, jj, ej(1:m), dum(1:m))
+                    sk(1:m) = sk(1:m) - ej(1:m)
+                    qk(1:m) = qk(1:m) - ej(1:m) * pr%ss(clip(icl))
+                    if (jj == 0) then
+                        eta_s = 0.0_dp
+                        eta_q = 0.0_dp
+                    end if
+                    icl = icl + 1
+                end do
+                dtot(1) = dtot(1) - (eta_s * dx(0) + arm_sum(m, tb%gk * sk(1:m), dv(1:m)))
+                dtot(2) = dtot(2) - (eta_q * dx(0) + arm_sum(m, tb%gk * qk(1:m), dv(1:m)))
                 call powers(tb, len - 1, ej(1:m), dum(1:m))
                 dx(0) = 0.0_dp
                 dx(1:m) = ej(1:m) * dv(1:m)
@@ -1191,7 +1162,7 @@ contains
             changes_less = SAFETY * abs(change) + ROUNDING * gmax < margin
         end function changes_less
 
-    end function listed_sites_kept
+    end subroutine step_check
 
 
     ! ------------------------------------------------------------------
