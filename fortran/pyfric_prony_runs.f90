@@ -66,7 +66,7 @@ module pyfric_prony_runs
     ! longer one adds the binary powers of its multiple of SHORT.
     integer, parameter :: SHORT = 32
     ! Chunks of the free search within one table (j = 2, 2 + CHUNK, ...).
-    integer, parameter :: NBLOCK = (NTAB + CHUNK - 2) / CHUNK
+    integer, parameter :: NBLOCK = NTAB / CHUNK
     ! Sites of small margin a pass lists (kind CRIT_TEST: the contact
     ! test's |g - wf|; CRIT_FORCE: a contact site's |f| before the clip),
     ! for the exact check of a Newton step (pyfric_prony.f90); a pass with
@@ -285,9 +285,11 @@ contains
         type(profile_tables), intent(in) :: pr
         type(speed_tables), intent(inout) :: tb
         integer, parameter :: ZBLOCK = 64
-        real(dp) :: dt, dz, c(MAX_STATE), pp(MAX_STATE), zb(ZBLOCK, MAX_ARMS), row(0:MAX_ARMS)
+        real(dp) :: dt, dz, c(MAX_STATE), pp(MAX_STATE), row(0:MAX_ARMS)
         real(dp) :: zc(MAX_STATE), cc(MAX_STATE)
-        real(dp) :: x1t(0:MAX_ARMS, 0:MAX_ARMS)
+        ! (allocatable, not of MAX_ARMS size: too large for the stack, they
+        ! would become static storage, shared by concurrent calls)
+        real(dp), allocatable :: zb(:, :), x1t(:, :)
         integer :: i, j, k, i0, nbk, mp, n, w
 
         n = pr%n
@@ -392,7 +394,8 @@ contains
             tb%wt(j, :) = tb%xq(0, :, j)
             tb%wt(j, 0) = tb%wt(j, 0) + 1.0_dp
         end do
-        x1t(0:m, 0:m) = transpose(tb%xp(:, :, 0))
+        allocate(x1t(0:m, 0:m), zb(ZBLOCK, m))
+        x1t = transpose(tb%xp(:, :, 0))
         do j = SHORT - 1, NTAB - 1
             row(0:m) = tb%wt(j, :)
             do k = 0, m
