@@ -754,9 +754,10 @@ contains
                     pos(jj) = merge(jj, CHUNK + 1, .not. marg(jj) > 0.0_dp)
                 end do
                 nt = min(nj, minval(pos) - 1)
-                ! Totals of the run's sites; flags for its clipped sites and
-                ! for margins below the thresholds (the run's sites and the
-                ! free one after it), rare: listed one by one.
+                ! Totals of the run's sites; flags for its clipped sites (f
+                ! <= 0, however far) and for margins below the thresholds
+                ! (the run's sites and the free one after it), rare: listed
+                ! one by one.
                 lim = min(nt + 1, nj)
                 do jj = 1, CHUNK
                     f = merge(max(fv(jj), 0.0_dp), 0.0_dp, jj <= nt)
@@ -764,7 +765,7 @@ contains
                     accfx(jj) = accfx(jj) + f * pr%ss(a + j0 + jj - 1)
                     minmg(jj) = min(minmg(jj), merge(abs(marg(jj)), huge(1.0_dp), jj <= lim))
                     minmf(jj) = min(minmf(jj), merge(abs(fv(jj)), huge(1.0_dp), jj <= nt))
-                    pos(jj) = merge(1, 0, (jj <= nt .and. .not. abs(fv(jj)) >= tauf) &
+                    pos(jj) = merge(1, 0, (jj <= nt .and. .not. (fv(jj) > 0.0_dp .and. fv(jj) >= tauf)) &
                                           .or. (jj <= lim .and. abs(marg(jj)) < tau))
                 end do
                 if (sum(pos) > 0) then

@@ -259,6 +259,107 @@ def test_batch_independence(rough):
     assert np.array_equal(rev.normal_force[::-1, ::-1], full.normal_force)
 
 
+def _random_material_and_speed(rng, dashpot):
+    arms = int(rng.integers(1, 8))
+    mat = PronyMaterial(10 ** rng.uniform(5.5, 7.0), 10 ** rng.uniform(5.0, 7.0, arms),
+                        10 ** rng.uniform(-7.0, 2.0, arms),
+                        viscosity=10 ** rng.uniform(-1.0, 2.0) if dashpot else 0.0)
+    return mat, 10 ** rng.uniform(-5.0, 1.0)
+
+
+@pytest.mark.parametrize("dashpot", [False, True])
+def test_totals_equal_the_site_sums_of_a_final_pass(rough, dashpot):
+    """steady_state's totals come partly in closed form (contact chunks that
+    bounds prove in contact and unclipped are summed from prefix sums, the
+    arms' geometric sums and their slope filter) and, when a pass proves its
+    contact and clip sets unchanged, from their derivatives along the Newton
+    step; steady_profile always ends with a pass from the fixed point and
+    sums site by site.  Random 1-7 arm materials over nine decades of
+    relaxation times, light to full contact (the light cases have clipped
+    sites, some far below zero)."""
+    rng = np.random.default_rng(5 + 10 * dashpot)
+    slope = (np.roll(rough, -1) - rough) / DX
+    for _ in range(4):
+        mat, v = _random_material_and_speed(rng, dashpot)
+        for dd in (0.02 * H, 0.5 * H, 5 * H):
+            r = contact.steady_state(rough, DX, dd, v, mat)
+            p = contact.steady_profile(rough, DX, dd, v, mat)
+            assert r.normal_force[0, 0] == pytest.approx(p.force.sum(), rel=1e-11)
+            assert abs(r.tangential_force[0, 0] - abs(np.sum(p.force * slope))) \
+                < 1e-11 * p.force.sum()
+            assert r.contact_count[0, 0] == np.count_nonzero(p.contact)
+
+
+def test_single_asperity_totals_equal_the_site_sums():
+    """One pass from undeformed material, its long contact run summed in
+    closed form, against the pass's own site-by-site record."""
+    z0, dx = cone.profile(0.1, 1e-6, 20_001)
+    slope = np.append(np.diff(z0), z0[-1] - z0[-2]) / dx
+    rng = np.random.default_rng(21)
+    for dashpot in (False, True):
+        mat, v = _random_material_and_speed(rng, dashpot)
+        for dd in (0.3e-6, 1e-6):
+            r = contact.steady_state(z0, dx, dd, v, mat, periodic=False)
+            p = contact.steady_profile(z0, dx, dd, v, mat, periodic=False)
+            assert r.normal_force[0, 0] == pytest.approx(p.force.sum(), rel=1e-12)
+            assert abs(r.tangential_force[0, 0] - abs(np.sum(p.force * slope))) \
+                < 1e-12 * p.force.sum()
+
+
+def test_a_height_offset_changes_nothing(rough):
+    """Only d - z0 counts: lifting profile and indentation by 1 mm (2000 h)
+    changes the results by the rounding of the interference only (the
+    Kelvin kernel: 1.6e-13); the closed-form sums over sites use compensated
+    prefix sums, which keep it so."""
+    mat = PronyMaterial(2e6, [4e6, 1e6, 5e5], [1e-6, 1e-4, 1e-2], viscosity=3.0)
+    d = np.array([0.02, 0.5, 5.0]) * H
+    v = np.array([1e-4, 1e-2, 1.0])
+    a = contact.steady_state(rough, DX, d, v, mat)
+    b = contact.steady_state(rough + 1e-3, DX, d + 1e-3, v, mat)
+    np.testing.assert_array_equal(b.contact_count, a.contact_count)
+    np.testing.assert_allclose(b.normal_force, a.normal_force, rtol=1e-11)
+    assert np.max(np.abs(b.tangential_force - a.tangential_force) / a.normal_force) < 1e-11
+
+
+def test_concurrent_calls_give_the_same_bits(rough):
+    """The kernel releases the GIL: calls from several threads at once (a
+    sweep's workers) must not share any storage."""
+    from concurrent.futures import ThreadPoolExecutor
+    rng = np.random.default_rng(8)
+    jobs = [_random_material_and_speed(rng, k % 2 == 1) for k in range(4)]
+
+    def run(job):
+        mat, v = job
+        r = contact.steady_state(rough, DX, [0.05 * H, H], [v, 3 * v], mat)
+        return r.normal_force, r.tangential_force
+
+    serial = [run(job) for job in jobs]
+    with ThreadPoolExecutor(4) as ex:
+        threaded = list(ex.map(run, jobs * 3))
+    for k, (fn, fx) in enumerate(threaded):
+        assert np.array_equal(fn, serial[k % 4][0]) and np.array_equal(fx, serial[k % 4][1])
+
+
+def test_a_case_without_periodic_state_is_reported():
+    """The pass map is discontinuous where a site changes between contact and
+    free (the contact step ramps w linearly, the free step follows the free
+    dynamics).  In this case (found on the benchmark grid) the fixed point of
+    each of two contact sets one site apart lies in the other's region, so
+    no periodic state exists: the kernel says so once the two sets repeat,
+    rather than returning either."""
+    from pyfric._kernels import prony_grid
+    h = 0.5e-6
+    z0 = surface.self_affine(5000, 0.01, h, 0.7, seed=7)[0]
+    d = np.geomspace(0.005, 50, 32)[9] * h
+    v = np.geomspace(2e-6, 20.0, 64)[20]
+    mat = PronyMaterial(1e6, np.full(3, 1e6), 10.0 ** (-7 + 4.5 * np.arange(3)), viscosity=5.0)
+    with pytest.raises(RuntimeError, match="did not converge"):
+        contact.steady_state(z0, 0.01 / 5000, d, v, mat)
+    passes, status = prony_grid(z0=z0, dx=0.01 / 5000, periodic=1, d=np.array([d]),
+                                v=np.array([v]), **prony_contact._check(mat, None, True))[4:]
+    assert status == 3 and -10 < passes[0, 0] < 0
+
+
 def test_zero_and_repeated_arms_change_nothing(short):
     base = PronyMaterial(2e6, [4e6, 1e6], [1e-4, 1e-2])
     padded = PronyMaterial(2e6, [0.0, 1e6, 0.0, 3e6, 1e6], [1e-7, 1e-4, 1e3, 1e-4, 1e-2])

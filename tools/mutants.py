@@ -56,6 +56,8 @@ CHAIN = "fortran/pyfric_chain.f90"
 THERMAL_F90 = "fortran/pyfric_thermal.f90"
 SURFACE_F90 = "fortran/pyfric_surface.f90"
 RANDOM_F90 = "fortran/pyfric_random.f90"
+PRONY_F90 = "fortran/pyfric_prony.f90"
+PRONY_RUNS = "fortran/pyfric_prony_runs.f90"
 
 
 @dataclass(frozen=True)
@@ -208,6 +210,51 @@ MUTANTS = [
            "return v_h * self.shear_modulus * rms_height / (self.viscosity * rms_slope)",
            "return v_h * self.shear_modulus * rms_slope / (self.viscosity * rms_height)",
            "vH -> v0 with h and gradz swapped"),
+    # --- the Prony kernel: closed forms, bounds, the step check ------------
+    Mutant("prony-clip-list-threshold", PRONY_RUNS,
+           "(jj <= nt .and. .not. (fv(jj) > 0.0_dp .and. fv(jj) >= tauf))",
+           "(jj <= nt .and. .not. abs(fv(jj)) >= tauf)",
+           "contact sites clipped far below zero are missing from the clip list "
+           "(the totals' change along an accepted step counts them)"),
+    Mutant("prony-range-sum-no-dashpot", PRONY_RUNS,
+           "+ tb%eta_dt * (pr%zs(i1 - 1) - pr%zs(i2)) &",
+           "+ 0.0_dp * (pr%zs(i1 - 1) - pr%zs(i2)) &",
+           "closed-form force sum of a skipped contact range without the dashpot"),
+    Mutant("prony-range-sum-one-site-short", PRONY_RUNS,
+           "psk = psk + ((tb%ginf * (ln * d - range_sum(pr%pz, i1 - 1, i2)) &",
+           "psk = psk + ((tb%ginf * (ln * d - range_sum(pr%pz, i1, i2)) &",
+           "closed-form force sum of a skipped contact range misses its first height"),
+    Mutant("prony-chunk-bound-one-end", PRONY_RUNS,
+           "aw = aw + max(cw(k0:k0 + 7) * tb%epow(k0:k0 + 7, j0 - 1), &",
+           "aw = aw + min(cw(k0:k0 + 7) * tb%epow(k0:k0 + 7, j0 - 1), &",
+           "contact chunk's bound of the free compression not an upper bound"),
+    Mutant("prony-free-bound-first-site", PRONY_RUNS,
+           "bound = lb((j0 - 2) / CHUNK + 1) - (d - pr%zmin(s + j0 - 1))",
+           "bound = lb((j0 - 2) / CHUNK + 1) - (d - pr%zs(s + j0 - 1))",
+           "free-search skip bounds the window's interference by its first site's"),
+    Mutant("prony-checkpoint-step-skipped", PRONY_RUNS,
+           "        do l = i0 + 2, i", "        do l = i0 + 3, i",
+           "arms' profile response stepped one site short from its checkpoint"),
+    Mutant("prony-drop-live-columns", PRONY_RUNS,
+           "if (ep(cols(j)) < NEGLIGIBLE) cycle", "if (ep(cols(j)) < 2.0_dp) cycle",
+           "every arm's column of P - I dropped after the first run (Newton step wrong)"),
+    Mutant("prony-step-totals-sign", PRONY_RUNS,
+           "dtot(1) = dtot(1) - (eta_s * dx(0) + arm_sum(m, tb%gk * sk(1:m), dv(1:m)))",
+           "dtot(1) = dtot(1) + (eta_s * dx(0) + arm_sum(m, tb%gk * sk(1:m), dv(1:m)))",
+           "force total moved the wrong way along an accepted Newton step"),
+    Mutant("prony-residual-prefix-sign", PRONY_RUNS,
+           "+ tb%em1 * (czt(1:m) - czs(1:m)) + tb%q * (gt - gs))",
+           "+ tb%em1 * (czt(1:m) + czs(1:m)) + tb%q * (gt - gs))",
+           "contact run's residual from the wrong prefix sums of the arms' response"),
+    Mutant("prony-step-unchecked", PRONY_F90,
+           "cmarg, dl(0:m), gmax, .not. bounded, sets_kept, dtot)",
+           "cmarg, dl(0:m), gmax, .false., sets_kept, dtot)",
+           "a Newton step below the listing threshold accepted without checking "
+           "the listed margins"),
+    Mutant("prony-threshold-from-last-site", PRONY_F90,
+           "tau = CRIT_REL * max(d - pr%zsort(1), 0.0_dp)", "tau = CRIT_REL * gmax",
+           "margins bounded on the scale of the last site's interference "
+           "(negative for a single asperity)"),
     # --- the sweep's reduction over realizations ----------------------------
     Mutant("sweep-chunk-seeds", "pyfric/sweeps.py",
            "seed=spec.seed, first_realization=r0)", "seed=spec.seed, first_realization=0)",
