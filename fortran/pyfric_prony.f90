@@ -18,19 +18,45 @@
 !>              and f = G_inf g + sum G_k (g - u_k) + eta_p (g - w_old)/dt,
 !>              clipped at 0.  With no arm this is docs/model.md section 3.
 !> One pass over the profile, for one case (d, v), is pyfric_prony_runs.f90:
-!> contact runs and free runs scanned in chunks of sites, on tables of the
-!> speed (among them the arms' response to the profile inside contact,
-!> which does not depend on d) shared by every indentation.
+!> contact runs and free runs scanned in chunks of sites, most of them
+!> passed over by bounds, on tables of the speed (among them the arms'
+!> response to the profile inside contact, which does not depend on d)
+!> shared by every indentation.
 !>
 !> The periodic steady state is the fixed point of one pass.  For a fixed
 !> set of contact sites a pass is an affine map x_N = P x_0 + c of the
 !> state x_0 with which it starts, so the fixed point solves
 !> (P - I) x_0 = -(x_N - x_0).  Each lane (case): a pass from a guess
-!> (recording the runs of contact and free sites), P - I from those runs,
-!> a Newton step, another pass; repeated until the correction is below
-!> rounding (STEADY_TOL).  When the contact set of the new pass equals
-!> that of the one P was built from, the map is the same affine map and
-!> the step is exact, so two passes suffice; otherwise P is rebuilt.
+!> (recording its runs of contact and free sites), P - I from those runs
+!> (pass_derivatives), a Newton step dl, and then either
+!>   - the pass proves that the contact set and the clipped sites stay the
+!>     same at x_0 + dl (step_check, below): the map is the same affine
+!>     map, x_0 + dl is its fixed point, and the totals there are the
+!>     pass's plus their change along dl (exact, being affine);
+!>   - or dl is below rounding (STEADY_TOL g_max): the pass's totals;
+!>   - or another pass from x_0 + dl, with P - I rebuilt when its contact
+!>     set is new.
+!> The proof: every step's linear part is non-expansive in the max norm
+!> (contact steps are convex combinations, E >= 0 with rows summing to at
+!> most 1), so along the pass no state moves by more than |dl|, no free
+!> compression by more than |dl| and no force by more than kf |dl|.  A pass
+!> keeps lower bounds of all its margins (|g - wf| of every site, |f| of
+!> every contact site) and lists the sites whose margin is below tau =
+!> 1e-3 of the largest interference; a step is accepted when every margin
+!> exceeds twice its bound, or when |dl| < tau and the listed margins'
+!> exact changes (the step carried through the runs) stay below them.  On
+!> the benchmark grid (10 arms) 22% of the cases take one pass and nearly
+!> all others two: the first contact set differs from the fixed point's
+!> near the start of the pass, in the arms that remember x_0.
+!>
+!> The guess (guess_arms): in the steady state every arm's mean over the
+!> pass equals the mean compression; an arm much slower than a pass sits
+!> there, a fast one follows w to g_max at the deepest site.  The mean is
+!> taken from the frozen-arm model (free sites at the plateau of E**NTAB),
+!> solved exactly on the sorted profile, and every arm filters the
+!> resulting compression over the sites before the deepest one (first
+!> Newton step 3.5e-2 g_max, median, instead of 0.76 from the mean
+!> interference).
 !>
 !> Only the columns of P - I that matter are built.  The pass starts after
 !> the deepest site; when it also ends in contact there (always, see
@@ -42,7 +68,8 @@
 !> live columns' row k).  So the Newton system spans the slow arms only
 !> (those still remembering x_0 after the first run), and the columns of
 !> P - I are propagated run by run for those arms only: O(m) per contact
-!> run, O(m**2) per binary piece of a free run, per live column.
+!> run, O(m**2) per piece of a free run (one piece below 32 sites), per
+!> live column.
 !>
 !> Where the pass starts: after the deepest site i0 (largest g), as in the
 !> Kelvin chain.  For G_inf > 0 that site is always in contact in the

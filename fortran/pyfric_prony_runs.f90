@@ -28,13 +28,33 @@
 !> the steps' own increments, so a slow arm keeps its relative accuracy:
 !>   sum_{i=s+1..t} (u_k,i - u_k,i-1) = (e_k**(t-s) - 1) c_k
 !>       + (e_k - 1) (CZ_k,t-1 - CZ_k,s-1) + q_k (g_t - g_s),
-!> CZ the prefix sums of Z.
+!> CZ the prefix sums of Z.  Z, CZ and the slope filter R (below) are kept
+!> at checkpoints every ZSTEP sites and stepped from the nearest one where
+!> a run needs them (the same operations, so the same bits; whole m x n
+!> tables cost more in memory traffic).
+!>
+!> Most contact chunks need no per-site work.  Over a chunk each arm's term
+!> (w1_k c_k) e_k**j, (G_k c_k) e_k**j is monotone in j, so it lies between
+!> its values at the chunk's ends; the rest of a site's test margin and
+!> force, (1 - c1) d + bs_i and G_inf d + as_i, is tabulated per speed as
+!> its least value over every window of CHUNK sites.  A chunk whose bounds
+!> put every margin above the listing threshold tau (and every force above
+!> kf tau) is in contact throughout, unclipped, with nothing to list; its
+!> sums of f and f*slope are taken in closed form for a whole range of such
+!> chunks: site sums from compensated prefix sums (accurate relative to the
+!> range, not the profile), the arms' as e**jb (e**L - 1)/(e - 1) and, with
+!> the slopes, e**jb (R_k,i1 - e**L R_k,i2+1), R_k,i = sum_{i'>=i}
+!> e_k**(i'-i) slope_i'.  (88% of the contact chunks on the benchmark grid.)
 !>
 !> Free runs are never stepped site by site: entering one in the state
 !> x_e, the free compression j steps later is the w row of E**j applied
 !> to x_e (the table wt), so the search for the next contact is a short
-!> matrix-vector product over the chunk's sites; the state is then
-!> materialised once with the binary powers E**(2**i) - I.
+!> matrix-vector product over the chunk's sites; a chunk whose free
+!> compressions provably stay above its window's largest interference by
+!> tau (the least of wt over the chunk's block times the nonnegative state,
+!> against the profile's sliding minimum) is passed over.  The state is
+!> then materialised once with the tabulated pieces E**j - I (j < 32) and
+!> the binary powers of E**32.
 !>
 !> Sums over sites (totals) are accumulated elementwise into CHUNK-wide
 !> vectors and added up once per pass in a fixed order, never as

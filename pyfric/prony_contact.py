@@ -68,8 +68,10 @@ def _check(material, heating, periodic):
 def _no_convergence(kernel, failed):
     return RuntimeError(
         f"pyfric kernel {kernel}: the periodic steady state did not converge for "
-        f"{failed}; its Newton iteration on the pass map changed the contact set "
-        "without settling. Please report this case.")
+        f"{failed}: its Newton iteration on the pass map alternates between contact "
+        "sets, none of them self-consistent (the pass map is discontinuous where a "
+        "site changes between contact and free, and in rare cases no exact periodic "
+        "state exists); a slightly different indentation or speed avoids it.")
 
 
 def steady_state(profile, dx, indentation, velocity, material, *, periodic=True,
