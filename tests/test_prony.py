@@ -259,8 +259,8 @@ def test_batch_independence(rough):
     assert np.array_equal(rev.normal_force[::-1, ::-1], full.normal_force)
 
 
-def _random_material_and_speed(rng, dashpot):
-    arms = int(rng.integers(1, 8))
+def _random_material_and_speed(rng, dashpot, most_arms=7):
+    arms = int(rng.integers(1, most_arms + 1))
     mat = PronyMaterial(10 ** rng.uniform(5.5, 7.0), 10 ** rng.uniform(5.0, 7.0, arms),
                         10 ** rng.uniform(-7.0, 2.0, arms),
                         viscosity=10 ** rng.uniform(-1.0, 2.0) if dashpot else 0.0)
@@ -274,13 +274,16 @@ def test_totals_equal_the_site_sums_of_a_final_pass(rough, dashpot):
     arms' geometric sums and their slope filter) and, when a pass proves its
     contact and clip sets unchanged, from their derivatives along the Newton
     step; steady_profile always ends with a pass from the fixed point and
-    sums site by site.  Random 1-7 arm materials over nine decades of
-    relaxation times, light to full contact (the light cases have clipped
-    sites, some far below zero)."""
+    sums site by site.  Random 1-12 arm materials over nine decades of
+    relaxation times (the bounds take the arms eight at a time), light to
+    full contact (the light cases have clipped sites, some far below
+    zero)."""
     rng = np.random.default_rng(5 + 10 * dashpot)
     slope = (np.roll(rough, -1) - rough) / DX
-    for _ in range(4):
-        mat, v = _random_material_and_speed(rng, dashpot)
+    arms = []
+    for _ in range(5):
+        mat, v = _random_material_and_speed(rng, dashpot, most_arms=12)
+        arms.append(mat.n_arms)
         for dd in (0.02 * H, 0.5 * H, 5 * H):
             r = contact.steady_state(rough, DX, dd, v, mat)
             p = contact.steady_profile(rough, DX, dd, v, mat)
@@ -288,6 +291,25 @@ def test_totals_equal_the_site_sums_of_a_final_pass(rough, dashpot):
             assert abs(r.tangential_force[0, 0] - abs(np.sum(p.force * slope))) \
                 < 1e-11 * p.force.sum()
             assert r.contact_count[0, 0] == np.count_nonzero(p.contact)
+    assert max(arms) >= 8
+
+
+@pytest.mark.parametrize("spread", [1.0, 2.0])
+def test_many_arms_near_the_step_equal_the_site_sums(rough, short, spread):
+    """Ten arms within one or two decades of the step: each forgets over
+    tens of sites, so their terms change the most over a chunk and the
+    chunk bounds (taken eight arms at a time) are tightest."""
+    v = 1e-2
+    mat = PronyMaterial(1e6, np.full(10, 1e6), DX / v * np.logspace(0, spread, 10))
+    for profile in (rough, short):
+        slope = (np.roll(profile, -1) - profile) / DX
+        for dd in (0.02 * H, 0.3 * H):
+            r = contact.steady_state(profile, DX, dd, v, mat)
+            p = contact.steady_profile(profile, DX, dd, v, mat)
+            assert r.contact_count[0, 0] == np.count_nonzero(p.contact)
+            assert r.normal_force[0, 0] == pytest.approx(p.force.sum(), rel=1e-11)
+            assert abs(r.tangential_force[0, 0] - abs(np.sum(p.force * slope))) \
+                < 1e-11 * p.force.sum()
 
 
 def test_single_asperity_totals_equal_the_site_sums():
