@@ -92,6 +92,15 @@ class SteadyState:
         request (a heated material, see :func:`steady_state_at_load`); the
         fields then hold the state at the jump, with its own ``normal_force``.
         None under displacement control.
+    load_ambiguous : ndarray of bool (nd, nv) or None
+        Load control: True where the solver found a second indentation
+        that meets (or jumps over) the same load, so that the state
+        returned is one of several (heating "carried" only: F_N(d) need
+        not be monotonic, docs/model.md section 6).  A proof where True; a
+        lower bound on the ambiguous cases, not a guarantee of uniqueness,
+        where False (see :mod:`pyfric.load`).  Always False without
+        heating and with "ambient", where each load has at most one
+        indentation.  None under displacement control.
     iterations : ndarray of int (nd, nv) or None
         Load control: kernel evaluations each case took (the iteration's
         kernel calls are ``iterations.max()``).  None under displacement
@@ -114,6 +123,7 @@ class SteadyState:
     requested_normal_force: np.ndarray | None = None
     load_attained: np.ndarray | None = None
     iterations: np.ndarray | None = None
+    load_ambiguous: np.ndarray | None = None
 
     @property
     def contact_fraction(self) -> np.ndarray:
@@ -132,12 +142,17 @@ class SteadyState:
         without its ``hurst`` and ``realization`` dimensions: ``mu``,
         ``F_N``, ``F_x``, ``contact_fraction``, ``gradz_cont`` (and
         ``mean_dT``, ``max_dT`` when heated) over the dimensions ``d`` (m)
-        and ``v0`` (m/s).
+        and ``v0`` (m/s).  A load-controlled state (``control == "load"``)
+        has the dimension ``normal_force`` (the requested F_N in N) instead
+        of ``d``, and the variables ``indentation`` (m), ``load_attained``
+        and ``load_ambiguous``, as a sweep over ``normal_force``.
 
         Parameters
         ----------
         rms_height : float, optional
-            h in m: adds the coordinate ``dbar = d/h`` along ``d``.
+            h in m: adds the coordinate ``dbar = d/h`` along ``d``, or,
+            with ``material``, ``fbar = F_N/(4 G L h)`` along
+            ``normal_force`` (L = n dx).
         rms_slope : float, optional
             gradz: with ``rms_height`` and ``material``, adds
             ``v_h = eta0 v0 gradz/(G h)`` along ``v0``.

@@ -7,9 +7,10 @@ carries that load, by a safeguarded bracketing iteration (Illinois
 regula falsi with bisection steps) that advances all cases together: one
 kernel call per iteration over the (d, v0) pairs still iterating.
 
-Why it works (docs/model.md section 6): F_N(d) = 0 at d = min(z0), where
-contact begins, and without heating F_N(d) is continuous and strictly
-increasing above it.  The elastic limit bounds it from below,
+What it relies on (docs/model.md section 6).  F_N(d) = 0 at d = min(z0),
+where contact begins.  Without heating F_N(d) is continuous and strictly
+increasing above it, so each load has exactly one indentation and the
+iteration finds it.  The elastic limit bounds it from below,
 F_N(d, v0) >= k sum_i max(d - z0_i, 0) (k = 4 G dx).  With
 t_i = k (w_i + (tau/dt)(w_i - w_{i+1})), a contact site has f_i >= t_i
 (eq 13, clipped at 0), a free site t_i <= 0 (its w_i = w_{i+1} exp(-dt/tau)
@@ -23,20 +24,40 @@ differs between sites, the damper terms no longer cancel and the bound
 fails -- by a factor of 1000 at high speed -- so the upper end is expanded
 until it brackets.)
 
-With heating the site viscosities depend on v0 and the slope only, yet
-F_N(d) is not continuous (measured; docs/model.md section 6 states
-continuity, which holds for the isothermal chain).  Material reaches a
-site still relaxing at the rate of the viscosity it carries (ambient, or
-that of its last contact); when the site starts to touch, its force
-f = k (g + (tau_i/dt)(g - w_prev)) uses the site's own, hotter tau_i, whose
-weaker damper does not balance that relaxation, so f starts above 0: F_N
-jumps upwards.  In "carried" mode the touching site also hands its own
-viscosity to the material behind it, so F_N can jump downwards too and
-is not monotone at high speed.  A load inside a jump has no steady state;
-the iteration then converges to the jump and reports it
-(``load_attained`` False).  In "carried" mode a load may also be carried
-at several indentations; the iteration returns one of them, the same one
-for the same case whatever the grid.
+With heating the site viscosities depend on v0 and the slope only, but
+docs/model.md section 6 states what holds instead of continuity.
+Material reaches a site still relaxing at the rate of the viscosity it
+carries (ambient, or that of its last contact); when the site starts to
+touch, its force f = k (g + (tau_i/dt)(g - w_prev)) uses the site's own,
+hotter tau_i, whose weaker damper does not balance that relaxation, so f
+starts above 0 and F_N jumps upwards.
+
+* "ambient": F_N(d) is strictly increasing, with upward jumps.  A load
+  inside a jump has no steady state; the iteration then closes its
+  bracket on the jump, down to adjacent doubles, and reports it
+  (``load_attained`` False; the state returned is the one beside the jump
+  nearest the request).  A load has at most one indentation.
+* "carried" (the default): the touching site also hands its own viscosity
+  to the material behind it, so F_N(d) can fall as well, and a load can
+  be met (or jumped over) at several indentations -- on the paper's
+  surfaces at vH >~ 10, for a sizeable share of the loads.  The bracket
+  keeps F(lo) < F <= F(hi), so the iteration converges to an upward
+  crossing of the request (a root or an upward jump), one of possibly
+  several, the same one for the same case whatever the grid.  It then
+  looks for others: it evaluates F_N at :data:`AMBIGUITY_PROBES`
+  indentations below its final bracket [lo, hi] and as many above, at
+  geometric distances of 1e-3 to 2 RMS heights of the profile.  A probe
+  p < lo with F_N(p) >= F (F_N rises from 0 to F before p and falls below
+  F again before lo) or a probe p > hi with F_N(p) < F (F_N falls below F
+  after hi and must rise again) proves a crossing of the request other
+  than the one returned: ``load_ambiguous`` is True.  That is a proof,
+  but False only means that no probe found one.  Measured on 8
+  realizations of the paper's surface (H = 0.7, seed 3) at vH = 13 to 300
+  and 16 loads (fbar 1e-3 to 1.5): a scan of F_N(d) on a 2.5e-4 h grid
+  finds 39 ambiguous loads; the probes flag 18, 14 of them among those 39
+  (the other 4 lie between the scan's points).  A count of flags is a
+  lower bound: there, 18 where at least 43 exist.  The probes cost one kernel call of
+  2 x AMBIGUITY_PROBES evaluations per case, "carried" mode only.
 """
 
 from __future__ import annotations
@@ -56,7 +77,7 @@ from .contact import (
     _run_lanes,
 )
 
-__all__ = ["steady_state_at_load"]
+__all__ = ["steady_state_at_load", "AMBIGUITY_PROBES"]
 
 #: Kernel evaluations per case before the iteration gives up.  Bisection
 #: alone halves the bracket at least every third evaluation, and 64
@@ -67,6 +88,15 @@ _MAX_EVALUATIONS = 300
 #: Regula falsi steps allowed without the bracket halving before a
 #: bisection step is forced (the safeguard that bounds the iteration).
 _STEPS_PER_HALVING = 3
+
+#: Probes on each side of the final bracket looking for another indentation
+#: at which a "carried" heated chain meets the load (module notes).  At
+#: geometric distances from 1e-3 to 2 RMS heights of the profile: where a
+#: load of the paper's surfaces is crossed several times (vH 13 to 1000,
+#: fbar 1e-3 to 2), the crossings span a median of 0.25 h in d, and less
+#: than 1.7 h in 90 % of the cases.
+AMBIGUITY_PROBES = 10
+_PROBE_SPAN = (1e-3, 2.0)
 
 
 def elastic_indentation(z0, spring_constant, normal_force):
@@ -151,7 +181,11 @@ def steady_state_at_load(
         ``indentation`` (nf, nv) is the d found (m);
         ``requested_normal_force`` the loads asked for; ``normal_force``
         equals them within ``rtol`` where ``load_attained``;
-        ``iterations`` the kernel evaluations each case took.
+        ``load_ambiguous`` True where another indentation was found that
+        meets (or jumps over) the same load ("carried" heating only;
+        always False without heating or with "ambient", where
+        docs/model.md section 6 proves there is none); ``iterations``
+        the kernel evaluations each case's iteration took.
 
     Warns
     -----
@@ -160,7 +194,8 @@ def steady_state_at_load(
         material, see the module notes), or it is below what double
         precision resolves in d (a load far below one site's worth of
         contact).  Those cases hold the steady state at the jump, the one
-        with F_N nearest the request.
+        with F_N nearest the request.  And when some load is shown to be
+        met at more than one indentation ("carried", ``load_ambiguous``).
 
     Notes
     -----
@@ -172,6 +207,11 @@ def steady_state_at_load(
     never depends on the others.  Without heating the grid of the
     benchmark (16 loads from light to full contact x 32 speeds, N = 5000)
     takes about 4.5 evaluations per case on average, at most 8.
+
+    With "carried" heating the result is one of possibly several
+    indentations that carry the load (module notes); ``load_ambiguous``
+    flags those where another was found, a lower bound on the ambiguous
+    cases.
     """
     z0, dx = _check_profile(profile, dx)
     material = _check_material(material)
@@ -189,9 +229,13 @@ def steady_state_at_load(
     def evaluate(d, lanes):
         return _run_lanes(z0, dx, periodic, v, d, lane_v[lanes], material, mode)
 
-    d, fields, error, evaluations = _illinois(
+    d, fields, error, evaluations, bracket = _illinois(
         evaluate, target, z0.min(), elastic_indentation(z0, k, target), rtol)
     attained = error <= rtol * target
+    if mode == "carried":
+        ambiguous = _other_crossing(evaluate, target, bracket, z0)
+    else:  # F_N(d) increasing: at most one crossing (docs/model.md section 6)
+        ambiguous = np.zeros(target.size, dtype=bool)
     if not attained.all():
         worst = np.max(error[~attained] / target[~attained])
         warnings.warn(
@@ -200,6 +244,12 @@ def steady_state_at_load(
             f"jumps over them (heating = {mode!r}; docs/model.md section 6) or they are "
             "below the resolution of d; see SteadyState.load_attained",
             RuntimeWarning, stacklevel=2)
+    if ambiguous.any():
+        warnings.warn(
+            f"normal_force: {np.count_nonzero(ambiguous)} of {target.size} loads are met "
+            "at more than one indentation (heating = 'carried': F_N(d) is not monotonic, "
+            "docs/model.md section 6); the one returned is one of them; see "
+            "SteadyState.load_ambiguous", RuntimeWarning, stacklevel=2)
     grid = (load.size, v.size)
 
     def shaped(a):
@@ -208,7 +258,7 @@ def steady_state_at_load(
     return SteadyState(
         indentation=shaped(d), velocity=v, heating=mode, n_sites=z0.size, dx=dx,
         control="load", requested_normal_force=load, load_attained=shaped(attained),
-        iterations=shaped(evaluations), **{name: shaped(a) for name, a in fields.items()},
+        load_ambiguous=shaped(ambiguous), iterations=shaped(evaluations), **{name: shaped(a) for name, a in fields.items()},
     )
 
 
@@ -220,7 +270,10 @@ def _illinois(evaluate, target, d_min, d_upper, rtol):
     F(lo) < target <= F(hi); it starts at lo = d_min (F = 0, known without
     a kernel call) and the first evaluation is at d_upper.  Returns the
     indentation, the fields and the |F - target| of the evaluation
-    nearest the target for every lane, and each lane's evaluation count.
+    nearest the target for every lane, each lane's evaluation count, and
+    the final bracket (lo, hi, bracketed): every evaluation below lo had
+    F < target, every one above hi F >= target (hi is an evaluated point
+    only where ``bracketed``).
     """
     nl = target.size
     lo = np.full(nl, d_min)
@@ -294,4 +347,26 @@ def _illinois(evaluate, target, d_min, d_upper, rtol):
         collapsed = step[~((x[step] > lo[step]) & (x[step] < hi[step]))]
         active[lanes[done]] = False
         active[collapsed] = False
-    return best_d, best, best_error, evaluations
+    return best_d, best, best_error, evaluations, (lo, hi, bracketed)
+
+
+def _other_crossing(evaluate, target, bracket, z0):
+    """Lanes for which a probe proves another crossing of the target.
+
+    Probes at lo - delta and hi + delta, delta geometric over
+    _PROBE_SPAN RMS heights of z0: F(p) >= target at p < lo, or F(p) <
+    target at p > hi (of a bracketed lane), means F_N(d) crosses the
+    target outside [lo, hi] as well (module notes).  One kernel call.
+    """
+    lo, hi, bracketed = bracket
+    scale = float(np.sqrt(np.mean((z0 - z0.mean()) ** 2)))
+    delta = scale * np.geomspace(*_PROBE_SPAN, AMBIGUITY_PROBES)
+    nl, m = target.size, delta.size
+    below = lo[:, None] - delta[None, :]  # (lanes, probes)
+    above = hi[:, None] + delta[None, :]
+    lanes = np.repeat(np.arange(nl), 2 * m)
+    d = np.concatenate([below, above], axis=1).ravel()
+    force = evaluate(d, lanes)["normal_force"].reshape(nl, 2 * m)
+    left = np.any(force[:, :m] >= target[:, None], axis=1)
+    right = bracketed & np.any(force[:, m:] < target[:, None], axis=1)
+    return left | right

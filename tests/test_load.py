@@ -245,6 +245,106 @@ def test_heated_load_gap_is_reported():
     assert d[jump] <= res.indentation[0, 0] <= d[jump + 1]
 
 
+# ------------------------------------ "carried": loads met at several indentations
+
+
+def test_carried_load_met_twice_is_flagged():
+    """docs/model.md section 6's case: H = 0.7, seed 3, PAPER_MATERIAL, v0 = 2 m/s.
+
+    Raising d - min z0 from 2.9605 h to 2.9615 h (d/h from the mean line
+    1.1620 to 1.1630) lowers F_N by 4.5 % and the contact sites from 750
+    to 710.  A load F between the two forces is therefore crossed at least
+    three times: F_N rises from 0 to F(d_a) >= F before d_a, is below F at
+    d_b and grows without bound after.  Whichever indentation the solver
+    returns, another one meets (or jumps over) the load: every such load
+    must be flagged.  "ambient" is increasing: never flagged.
+    """
+    z0 = surface.self_affine(N, L, H, 0.7, seed=3)[0]
+    d_ab = z0.min() + np.array([2.9605, 2.9615]) * H
+    at = contact.steady_state(z0, DX, d_ab, 2.0, PAPER_MATERIAL)
+    f_a, f_b = at.normal_force[:, 0]
+    assert f_b < 0.96 * f_a
+    np.testing.assert_array_equal(at.contact_count[:, 0], [750, 710])
+    loads = np.linspace(f_b, f_a, 7)[1:-1]
+    with pytest.warns(RuntimeWarning) as record:
+        res = contact.steady_state_at_load(z0, DX, loads, 2.0, PAPER_MATERIAL)
+    assert any("more than one indentation" in str(w.message) for w in record)
+    assert res.load_ambiguous.shape == (5, 1) and np.all(res.load_ambiguous)
+    ok = res.load_attained[:, 0]
+    assert ok.sum() >= 3
+    np.testing.assert_allclose(res.normal_force[ok, 0], loads[ok], rtol=1e-10)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # jumps of "ambient"
+        amb = contact.steady_state_at_load(z0, DX, loads, 2.0, PAPER_MATERIAL,
+                                           heating="ambient")
+    assert not amb.load_ambiguous.any()
+    iso = contact.steady_state_at_load(z0, DX, loads, 2.0, MAT)
+    assert not iso.load_ambiguous.any()
+
+
+def test_carried_with_equal_slopes_is_never_flagged():
+    """A +-a random walk has the same |slope| at every site, so every contact
+    has the same viscosity (eq 31) and the carried decay is the same at every
+    free step: the argument of docs/model.md section 6 holds and F_N(d) is
+    increasing (checked here on a fine grid).  A flag would be a false proof."""
+    rng = np.random.default_rng(5)
+    steps = np.repeat([1.0, -1.0], 1000)
+    rng.shuffle(steps)
+    z0 = np.cumsum(steps) * 0.05 * H
+    z0 -= z0.mean()
+    for v in (0.2, 20.0, 200.0):  # heating strong at the upper end (xi ~ 10)
+        d = np.linspace(z0.min(), z0.max() + 3 * H, 20001)
+        f = contact.steady_state(z0, DX, d, v, PAPER_MATERIAL).normal_force[:, 0]
+        assert np.all(np.diff(f) >= 0)
+        loads = np.geomspace(10 * f[f > 0].min(), 0.5 * f.max(), 24)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # upward jumps
+            res = contact.steady_state_at_load(z0, DX, loads, v, PAPER_MATERIAL)
+        assert res.heating == "carried" and not res.load_ambiguous.any()
+
+
+@pytest.mark.parametrize("step_at", [0.3, 1.0, 1.9])
+def test_ambiguity_probes_on_a_known_load_curve(step_at):
+    """The iteration and its probes on F(d) = k (d - d0) - J [d > ds]: a
+    downward step of J at ds (a model of the "carried" curves, known
+    exactly).  Loads in (F(ds+), F(ds-)] are crossed three times, the others
+    once.  A load crossed once is never flagged (the flag is a proof); one
+    crossed three times is flagged exactly when a probe (AMBIGUITY_PROBES at
+    geometric distances of 1e-3 to 2 RMS heights beyond the final bracket)
+    lands where F is on the other side of the load."""
+    z0 = np.sin(np.linspace(0, 2 * np.pi, 64, endpoint=False)) * H  # RMS H/sqrt 2
+    d0, k, jump = z0.min(), 1.0, 0.2 * H
+    ds = d0 + step_at * H
+
+    def curve(d):
+        return np.where(d > d0, k * (d - d0), 0.0) - jump * (d > ds)
+
+    def evaluate(d, lanes):
+        return {"normal_force": curve(d)}
+
+    high, low = curve(np.nextafter(ds, -np.inf)), curve(np.nextafter(ds, np.inf))
+    loads = np.concatenate([np.linspace(0.02, 0.98, 25) * low,
+                            low + np.linspace(0.02, 0.98, 40) * (high - low),
+                            high + np.geomspace(1e-3, 3, 25) * H])
+    d_upper = d0 + loads / k + jump
+    d, _, error, _, bracket = load._illinois(evaluate, loads, d0, d_upper, 1e-10)
+    assert np.all(error <= 1e-10 * loads)
+    flagged = load._other_crossing(evaluate, loads, bracket, z0)
+    three = (loads > low) & (loads <= high)
+    assert not flagged[~three].any()
+    # where a probe would prove it: beyond hi, F < load on (ds, d0 + (F + J)/k);
+    # below lo, F >= load on [d0 + F/k, ds]
+    lo, hi, bracketed = bracket
+    delta = np.sqrt(np.mean(z0**2)) * np.geomspace(1e-3, 2.0, load.AMBIGUITY_PROBES)
+    right = (hi[:, None] + delta > ds) & (hi[:, None] + delta < d0 + (loads[:, None] + jump) / k)
+    left = (lo[:, None] - delta >= d0 + loads[:, None] / k) & (lo[:, None] - delta <= ds)
+    root_left = d < ds
+    expected = three & np.where(root_left, (right & bracketed[:, None]).any(axis=1),
+                                left.any(axis=1))
+    np.testing.assert_array_equal(flagged, expected)
+    assert expected.sum() >= 5 and three.sum() == 40  # not vacuous
+
+
 def test_load_controlled_cone_against_eqs_41_44():
     """The simulated cone at given loads against eqs 41/44 inverted by scipy."""
     c = 0.1
