@@ -6,7 +6,10 @@ returns an :class:`xarray.Dataset` with every per-realization result and the
 ensemble mean and standard error over realizations.
 
 * Axes are either SI (``indentation`` d in m, ``velocity`` v0 in m/s) or
-  dimensionless (``dbar = d/h``, ``v_h = eta0 v0 gradz / (G h)``).
+  dimensionless (``dbar = d/h``, ``v_h = eta0 v0 gradz / (G h)``); under
+  load control (docs/model.md section 6) the load axis is ``normal_force``
+  F_N in N or ``fbar = F_N / (4 G L h)`` instead, and the indentation
+  found is a result.
   Dimensionless axes convert through the *ensemble* gradz of docs/model.md
   section 2, :func:`pyfric.surface.rms_slope_exact`, one value per Hurst
   exponent, so every realization of one H sits on the same SI grid.

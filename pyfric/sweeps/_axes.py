@@ -6,7 +6,10 @@ two tables below are the only place that knows the kinds:
 
 :data:`LOAD_AXES`
     ``dbar`` (d/h) and ``indentation`` (d in m), both solved under
-    displacement control by :func:`pyfric.contact.steady_state`.
+    displacement control by :func:`pyfric.contact.steady_state`;
+    ``fbar`` (F_N/(4 G L h)) and ``normal_force`` (F_N in N), both
+    solved under load control by :func:`pyfric.contact.steady_state_at_load`
+    (docs/model.md section 6).
 :data:`VELOCITY_AXES`
     ``v_h`` (eta0 v0 gradz/(G h)) and ``velocity`` (v0 in m/s).
 
@@ -14,10 +17,12 @@ An entry's ``key`` is the keyword of :func:`pyfric.sweep` and the key of
 the TOML file; its bounds make both the validation and the TOML schema;
 ``to_si`` gives the values handed to the solver for one surface;
 ``companions`` the other labellings stored beside the dimension (d beside
-dbar, v0 beside v_h).  A load axis also names its ``solve`` function and
-any per-realization ``outputs`` it adds (a load-controlled axis, fbar or
-normal_force of docs/model.md section 6, is one :class:`LoadAxis` entry
-whose solver finds the indentation and reports it as an output).
+dbar, v0 beside v_h).  A load axis also names its ``control``, its
+``solve`` function and the per-realization results it adds: ``outputs``
+(reduced to ``_mean`` and ``_sem`` like mu) and ``flags`` (booleans,
+counted over the realizations).  The load-controlled axes add the
+indentation found and the flags ``load_attained`` and ``load_ambiguous``
+of :class:`pyfric.contact.SteadyState`.
 """
 
 from __future__ import annotations
@@ -30,7 +35,7 @@ import numpy as np
 from .. import _validate as _v
 
 __all__ = ["AxisKind", "LoadAxis", "LOAD_AXES", "VELOCITY_AXES", "pick_axis",
-           "D_ATTRS", "DBAR_ATTRS", "V0_ATTRS", "VH_ATTRS"]
+           "D_ATTRS", "DBAR_ATTRS", "F_ATTRS", "FBAR_ATTRS", "V0_ATTRS", "VH_ATTRS"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -76,8 +81,14 @@ class LoadAxis(AxisKind):
 
     #: (profile, dx, load_si, velocity_si, material, heating) -> SteadyState.
     solve: Callable
-    #: Extra per-realization outputs: name -> (SteadyState attribute, units, long name).
+    #: "displacement" or "load": what the axis holds fixed.
+    control: str = "displacement"
+    #: Extra per-realization outputs: name -> (SteadyState attribute, units,
+    #: long name), reduced to _mean and _sem like mu unless a flag.
     outputs: dict = field(default_factory=dict)
+    #: The outputs that are booleans, counted over the realizations instead:
+    #: name -> (count name, count long name).
+    flags: dict = field(default_factory=dict)
 
 
 # --------------------------------------------------------------------------
@@ -93,22 +104,89 @@ def _solve_at_indentation(profile, dx, indentation, velocity, material, heating)
 D_ATTRS = {"units": "m", "long_name": "indentation d"}
 DBAR_ATTRS = {"units": "1", "long_name": "indentation d/h"}
 
+# Any finite indentation (low=None): light contact has d < 0, and below
+# min z0 a realization is out of contact (NaN mu, not counted in
+# n_contact; docs/model.md section 6).
 LOAD_AXES = {
     "dbar": LoadAxis(
-        key="dbar", dim="dbar", **DBAR_ATTRS,
+        key="dbar", dim="dbar", **DBAR_ATTRS, low=None,
         to_si=lambda values, spec, i: np.asarray(values) * spec.surface.rms_height,
         companions=lambda values, spec: {
             "d": ("dbar", np.asarray(values) * spec.surface.rms_height, dict(D_ATTRS))},
         solve=_solve_at_indentation,
     ),
     "indentation": LoadAxis(
-        key="indentation", dim="d", **D_ATTRS,
+        key="indentation", dim="d", **D_ATTRS, low=None,
         to_si=lambda values, spec, i: np.asarray(values),
         companions=lambda values, spec: {
             "dbar": ("d", np.asarray(values) / spec.surface.rms_height, dict(DBAR_ATTRS))},
         solve=_solve_at_indentation,
     ),
 }
+
+# --------------------------------------------------------------------------
+# Load axes (load control, docs/model.md section 6)
+# --------------------------------------------------------------------------
+
+def _solve_at_load(profile, dx, normal_force, velocity, material, heating):
+    import warnings
+
+    from ..contact import steady_state_at_load
+
+    # A heated load that is not attained, or met at several indentations,
+    # warns once per realization; the sweep counts the flags instead and
+    # warns once, in the calling process (pyfric.sweeps._sweep).
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return steady_state_at_load(profile, dx, normal_force, velocity, material,
+                                    heating=heating)
+
+
+def _load_scale(spec):
+    """4 G L h in N, L = n dx: fbar = F_N / (4 G L h), computed as
+    :func:`pyfric.contact.steady_state_dimensionless` does."""
+    surface = spec.surface
+    return 4.0 * spec.material.shear_modulus * surface.n * surface.dx * surface.rms_height
+
+
+F_ATTRS = {"units": "N", "long_name": "requested normal force F_N"}
+FBAR_ATTRS = {"units": "1", "long_name": "dimensionless load F_N/(4 G L h)"}
+
+#: What a load-controlled sweep adds per realization (docs/model.md section 6).
+LOAD_OUTPUTS = {
+    "indentation": ("indentation", "m",
+                    "indentation d that carries the load, from the mean line"),
+    "load_attained": ("load_attained", "1",
+                      "F_N equals the requested load (rtol 1e-10); False: inside an upward "
+                      "jump of F_N(d) (heated), the state beside the jump is reported"),
+    "load_ambiguous": ("load_ambiguous", "1",
+                       "another indentation meets the same load (heating 'carried'): "
+                       "a proof where True; False: none found"),
+}
+LOAD_FLAGS = {
+    "load_attained": ("n_load_attained",
+                      "realizations whose steady state carries the requested load"),
+    "load_ambiguous": ("n_load_ambiguous", "realizations shown to meet the load at "
+                       "more than one indentation (a lower bound)"),
+}
+
+LOAD_AXES.update({
+    "fbar": LoadAxis(
+        key="fbar", dim="fbar", **FBAR_ATTRS, low=0.0, low_open=True,
+        to_si=lambda values, spec, i: np.asarray(values) * _load_scale(spec),
+        companions=lambda values, spec: {
+            "normal_force": ("fbar", np.asarray(values) * _load_scale(spec), dict(F_ATTRS))},
+        solve=_solve_at_load, control="load", outputs=LOAD_OUTPUTS, flags=LOAD_FLAGS,
+    ),
+    "normal_force": LoadAxis(
+        key="normal_force", dim="normal_force", **F_ATTRS, low=0.0, low_open=True,
+        to_si=lambda values, spec, i: np.asarray(values),
+        companions=lambda values, spec: {
+            "fbar": ("normal_force", np.asarray(values) / _load_scale(spec),
+                     dict(FBAR_ATTRS))},
+        solve=_solve_at_load, control="load", outputs=LOAD_OUTPUTS, flags=LOAD_FLAGS,
+    ),
+})
 
 # --------------------------------------------------------------------------
 # Velocity axes

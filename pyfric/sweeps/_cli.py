@@ -46,9 +46,10 @@ def register(sub) -> None:
         "sweep",
         help="run a parameter sweep from a TOML file and save it as netCDF",
         description=(
-            "Steady-state friction over Hurst exponent x indentation x velocity x "
-            "realization, as configured in CONFIG.toml (keys: hurst, dbar or "
-            "indentation, v_h or velocity, n, length, rms_height, realizations, "
+            "Steady-state friction over Hurst exponent x indentation (or load) x "
+            "velocity x realization, as configured in CONFIG.toml (keys: hurst, dbar, "
+            "indentation, fbar or normal_force, v_h or velocity, n, length, "
+            "rms_height, realizations, "
             "seed, heating, chunk_size, workers, [material]). Writes an "
             "xarray/netCDF (h5netcdf) file with per-realization results, the "
             "ensemble mean and standard error."

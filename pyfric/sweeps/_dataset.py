@@ -15,7 +15,7 @@ from dataclasses import asdict
 import numpy as np
 
 from .._files import atomic_path
-from ._axes import DBAR_ATTRS, LOAD_AXES, VELOCITY_AXES, VH_ATTRS
+from ._axes import DBAR_ATTRS, FBAR_ATTRS, LOAD_AXES, VELOCITY_AXES, VH_ATTRS
 from ._spec import HEATED_OUTPUTS, OUTPUTS
 
 __all__ = ["assemble", "save", "steady_state_dataset", "material_attrs"]
@@ -63,6 +63,13 @@ def assemble(spec, full: dict):
     data = {}
     for name, (_, units, long_name) in spec.outputs.items():
         a = full[name]
+        if name in load.flags:  # a boolean per realization, and its count
+            count_name, count_long_name = load.flags[name]
+            flag = a > 0.5
+            data[name] = (dims, flag, {"units": units, "long_name": long_name})
+            data[count_name] = (grid, flag.sum(axis=1).astype(np.int64),
+                                {"units": "1", "long_name": count_long_name})
+            continue
         mean, sem = _mean_and_sem(a, axis=1)
         data[name] = (dims, a, {"units": units, "long_name": long_name})
         data[f"{name}_mean"] = (grid, mean, {"units": units,
@@ -80,7 +87,8 @@ def assemble(spec, full: dict):
         "realizations": spec.realizations,
         "seed": spec.seed if spec.seed < 2**63 else str(spec.seed),
         "heating": spec.heating,
-        "indentation_axis": load.dim,
+        "load_axis": load.dim,
+        "control": load.control,
         "velocity_axis": velocity.dim,
         **material_attrs(spec.material, surface.rms_height),
         "sweep_hash": spec.digest(),
@@ -108,24 +116,27 @@ def steady_state_dataset(state, *, rms_height=None, rms_slope=None, material=Non
     from .. import __version__
     from .._validate import real
 
-    # Labelled on the SI axes the state was solved on.  A load-controlled
-    # state (control "load", docs/model.md section 6) is labelled once the
-    # sweep has its load axis kind: map its control to that kind here.
-    control = getattr(state, "control", "displacement")
-    if control != "displacement":
-        raise ValueError(f"to_dataset: a steady state under {control!r} control has no "
-                         "sweep labelling yet (pyfric.sweeps has no such load axis)")
-    d_kind, v_kind = LOAD_AXES["indentation"], VELOCITY_AXES["velocity"]
-    d = np.asarray(state.indentation, dtype=np.float64)
+    # Labelled on the SI axes the state was solved on: d (m) under
+    # displacement control, the requested F_N (N) under load control
+    # (docs/model.md section 6), where the d found is a variable.
+    load_control = getattr(state, "control", "displacement") == "load"
+    v_kind = VELOCITY_AXES["velocity"]
+    if load_control:
+        l_kind = LOAD_AXES["normal_force"]
+        axis = np.asarray(state.requested_normal_force, dtype=np.float64)
+    else:
+        l_kind = LOAD_AXES["indentation"]
+        axis = np.asarray(state.indentation, dtype=np.float64)
     v0 = np.asarray(state.velocity, dtype=np.float64)
-    coords = {d_kind.dim: d_kind.coordinate(d), v_kind.dim: v_kind.coordinate(v0)}
+    coords = {l_kind.dim: l_kind.coordinate(axis), v_kind.dim: v_kind.coordinate(v0)}
     attrs = {"title": "pyfric steady state: steady sliding of a Kelvin chain on one profile",
              "pyfric_version": __version__, "n": state.n_sites, "dx": state.dx,
-             "heating": state.heating}
+             "heating": state.heating, "control": l_kind.control}
     h = gradz = None
     if rms_height is not None:
         h = real("rms_height", rms_height, low=0.0, low_open=True)
-        coords["dbar"] = (d_kind.dim, d / h, dict(DBAR_ATTRS))
+        if not load_control:
+            coords["dbar"] = (l_kind.dim, axis / h, dict(DBAR_ATTRS))
         attrs.update(rms_height=h, rms_height_units="m")
     if rms_slope is not None:
         gradz = real("rms_slope", rms_slope, low=0.0, low_open=True)
@@ -138,8 +149,16 @@ def steady_state_dataset(state, *, rms_height=None, rms_slope=None, material=Non
         if h is not None and gradz is not None:
             coords["v_h"] = (v_kind.dim, material.dimensionless_velocity(v0, h, gradz),
                              dict(VH_ATTRS))
-    outputs = {**OUTPUTS, **(HEATED_OUTPUTS if state.heating != "none" else {})}
-    data = {name: ((d_kind.dim, v_kind.dim), np.asarray(getattr(state, attr)),
-                   {"units": units, "long_name": long_name})
-            for name, (attr, units, long_name) in outputs.items()}
+        if h is not None and load_control:  # fbar = F_N / (4 G L h), L = n dx
+            scale = 4.0 * material.shear_modulus * state.n_sites * state.dx * h
+            coords["fbar"] = (l_kind.dim, axis / scale, dict(FBAR_ATTRS))
+    outputs = {**OUTPUTS, **(HEATED_OUTPUTS if state.heating != "none" else {}),
+               **l_kind.outputs}
+    data = {}
+    for name, (attr, units, long_name) in outputs.items():
+        value = np.asarray(getattr(state, attr))
+        if name in l_kind.flags:
+            value = value.astype(bool)
+        data[name] = ((l_kind.dim, v_kind.dim), value,
+                      {"units": units, "long_name": long_name})
     return xr.Dataset(data_vars=data, coords=coords, attrs=attrs)

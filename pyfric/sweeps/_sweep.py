@@ -5,6 +5,7 @@ from __future__ import annotations
 import concurrent.futures as cf
 import sys
 import time
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -48,6 +49,8 @@ def sweep(
     v_h=None,
     indentation=None,
     velocity=None,
+    fbar=None,
+    normal_force=None,
     material: Material = PAPER_MATERIAL,
     heating=None,
     n: int = 5000,
@@ -62,14 +65,19 @@ def sweep(
     progress=None,
     return_stats: bool = False,
 ):
-    """Steady-state friction over Hurst x indentation x velocity x realization.
+    """Steady-state friction over Hurst x indentation (or load) x velocity x realization.
 
     Parameters
     ----------
     hurst : float or array_like
         Hurst exponents H in [0, 1].
-    dbar, indentation : array_like
-        Exactly one: dimensionless indentation d/h (>= 0) or d in m (>= 0).
+    dbar, indentation, fbar, normal_force : array_like
+        Exactly one.  Displacement control: dimensionless indentation d/h
+        or d in m, any finite value measured from the mean line (light
+        contact has d < 0; below min z0 a realization has no contact).
+        Load control (docs/model.md section 6,
+        :func:`pyfric.contact.steady_state_at_load`): the dimensionless
+        load fbar = F_N/(4 G L h) (> 0) or F_N in N (> 0).
     v_h, velocity : array_like
         Exactly one: vH = eta0 v0 gradz/(G h) (>= 0) or v0 in m/s (>= 0).
         vH converts to v0 with the ensemble gradz of each H
@@ -112,19 +120,31 @@ def sweep(
     Returns
     -------
     xarray.Dataset (and SweepStats if ``return_stats``)
-        Dimensions ``hurst``, ``dbar`` or ``d``, ``v_h`` or ``v0``,
-        ``realization``.  Per-realization variables mu, F_N, F_x,
-        contact_fraction, gradz_cont (and mean_dT, max_dT when heated);
-        for each, ``<name>_mean`` and ``<name>_sem`` over realizations,
-        ignoring NaN (no contact), and ``n_contact``, the number of
-        realizations in contact.  Coordinates carry units in their attrs;
-        the Dataset's attrs hold every input, the seed, the heating mode and
-        the pyfric version.
+        Dimensions ``hurst``, ``dbar``, ``d``, ``fbar`` or
+        ``normal_force``, ``v_h`` or ``v0``, ``realization``.
+        Per-realization variables mu, F_N, F_x, contact_fraction,
+        gradz_cont (and mean_dT, max_dT when heated); for each,
+        ``<name>_mean`` and ``<name>_sem`` over realizations, ignoring NaN
+        (no contact), and ``n_contact``, the number of realizations in
+        contact.  Under load control also ``indentation`` (m, the d found,
+        with its ``_mean`` and ``_sem``) and the booleans
+        ``load_attained`` and ``load_ambiguous`` of
+        :class:`pyfric.contact.SteadyState`, counted in
+        ``n_load_attained`` and ``n_load_ambiguous``: with heating some
+        loads fall inside a jump of F_N(d) (then the realization holds the
+        state beside the jump, whose F_N differs from the request) or are
+        met at several indentations ("carried"); the means include them,
+        ``ds.mu.where(ds.load_attained)`` excludes them, and the sweep
+        warns once when there are any.  Coordinates carry units in their
+        attrs; the Dataset's attrs hold every input, the seed, the heating
+        mode, the control ("displacement" or "load") and the pyfric
+        version.
     """
     start = time.perf_counter()
     spec = make_spec(
         surface=_self_affine(hurst, n, length, rms_height),
-        loads={"dbar": dbar, "indentation": indentation},
+        loads={"dbar": dbar, "indentation": indentation, "fbar": fbar,
+               "normal_force": normal_force},
         velocities={"v_h": v_h, "velocity": velocity},
         material=material, heating=heating, realizations=realizations, seed=seed,
     )
@@ -176,8 +196,24 @@ def sweep(
         bar.close()
 
     ds = assemble(spec, full)
+    if spec.load.control == "load":
+        _warn_load_flags(ds)
     stats.wall_time = time.perf_counter() - start
     return (ds, stats) if return_stats else ds
+
+
+def _warn_load_flags(ds):
+    """One warning for the heated loads a load-controlled sweep did not pin down."""
+    total = ds.load_attained.size
+    missed = total - int(ds.n_load_attained.sum())
+    ambiguous = int(ds.n_load_ambiguous.sum())
+    if missed or ambiguous:
+        warnings.warn(
+            f"pyfric.sweep: of {total} (surface, realization, load, velocity) cases, "
+            f"{missed} do not attain the load (inside a jump of F_N(d); see "
+            f"n_load_attained) and {ambiguous} meet it at more than one indentation "
+            f"(heating = {ds.attrs['heating']!r}; see n_load_ambiguous); docs/model.md "
+            "section 6", RuntimeWarning, stacklevel=3)
 
 
 def _run_chunks(spec, todo, executor, workers, store, place, stats, bar):

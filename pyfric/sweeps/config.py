@@ -158,7 +158,9 @@ TABLES = {"material": material_from_table}
 def load_config(path) -> dict:
     """Read and validate a sweep configuration (TOML); keyword arguments for :func:`pyfric.sweep`.
 
-    Top-level keys: ``hurst``, exactly one of ``dbar`` / ``indentation``,
+    Top-level keys: ``hurst``, exactly one of ``dbar`` / ``indentation``
+    (displacement control, any finite value) / ``fbar`` / ``normal_force``
+    (load control, > 0; docs/model.md section 6),
     exactly one of ``v_h`` / ``velocity`` (each a number, a list, or a
     table ``{linspace = [a, b, count]}`` / ``{logspace = [a, b, count]}``
     with exponents of ten), ``n``, ``length``, ``rms_height``,
