@@ -7,7 +7,9 @@ A 16 x 32 grid (loads x speeds) on an N = 5000 profile, from light contact
 Target (issue 10): load control at most 12x displacement control.  The
 heated material (both free-relaxation modes) is printed for information:
 there F_N(d) jumps (docs/model.md section 6, pyfric.load), and the loads
-that fall into a jump take a bisection down to the last bit of d.
+that fall into a jump take a bisection down to the last bit of d.  In
+"carried" mode the probes for a second indentation (load_ambiguous) are
+timed against the same solve without them.
 """
 
 import warnings
@@ -15,7 +17,7 @@ import warnings
 import numpy as np
 from _timing import best_time, row
 
-from pyfric import PAPER_MATERIAL, Material, contact, surface
+from pyfric import PAPER_MATERIAL, Material, contact, load, surface
 
 
 def main():
@@ -55,9 +57,36 @@ def main():
         row(f"{label}: kernel evaluations per case, mean", res.iterations.mean(), "")
         row(f"{label}: kernel calls (max evaluations of a case)", res.iterations.max(), "")
         row(f"{label}: loads attained within rtol 1e-10", res.load_attained.mean() * 100, "%")
+        if heating == "carried":
+            row(f"{label}: loads shown to be met at several d", res.load_ambiguous.mean() * 100,
+                "%")
+            _probe_cost(z0, dx, fbar, kw)
     print(f"  contact fraction of the isothermal grid at vH = 1e-3: "
           f"{iso.contact_fraction[0, 0]:.4f} (fbar 1e-4) .. {iso.contact_fraction[-1, 0]:.3f} "
           "(fbar 3)")
+
+
+def _probe_cost(z0, dx, fbar, kw):
+    """The "carried" solve with and without its ambiguity probes, interleaved."""
+    probes = load._other_crossing
+
+    def without(evaluate, target, bracket, z0):
+        return np.zeros(target.size, dtype=bool)
+
+    t_with = t_without = np.inf
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        for _ in range(3):
+            t_with = min(t_with, best_time(
+                lambda: contact.steady_state_dimensionless(z0, dx, fbar=fbar, **kw), repeat=1))
+            load._other_crossing = without
+            try:
+                t_without = min(t_without, best_time(
+                    lambda: contact.steady_state_dimensionless(z0, dx, fbar=fbar, **kw),
+                    repeat=1))
+            finally:
+                load._other_crossing = probes
+    row("heated, 'carried': with / without the ambiguity probes", t_with / t_without, "x")
 
 
 if __name__ == "__main__":
