@@ -86,12 +86,12 @@ class PronyFit:
 
     @property
     def max_storage(self) -> float:
-        """Largest |relative residual| of G'."""
+        """Largest absolute relative residual of G'."""
         return float(np.max(np.abs(self.storage_residual)))
 
     @property
     def max_loss(self) -> float:
-        """Largest |relative residual| of G''."""
+        """Largest absolute relative residual of G''."""
         return float(np.max(np.abs(self.loss_residual)))
 
     def __str__(self):
@@ -124,6 +124,8 @@ class PronyMaterial:
     fit_report : PronyFit or None
         Set by :meth:`fit`; not part of equality.
 
+    Notes
+    -----
     The material must resist deformation: G_inf + sum G_k > 0 or
     eta_p > 0.  ``PronyMaterial(G, [], [], viscosity=eta)`` is the Kelvin
     element ``pyfric.Material(G, eta)``; per site of the chain the

@@ -83,6 +83,8 @@ class WLF:
     reference_temperature : float
         Tr in K (> 0), where a_T = 1.
 
+    Notes
+    -----
     The form diverges at T = Tr - c2; :meth:`log10_shift` refuses
     temperatures at or below it.
     """
