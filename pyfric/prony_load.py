@@ -111,7 +111,9 @@ def steady_state_at_load(profile, dx, normal_force, velocity, material, *, perio
     return SteadyState(
         indentation=shaped(d), velocity=v, heating="none", n_sites=z0.size, dx=dx,
         control="load", requested_normal_force=load, load_attained=shaped(attained),
-        iterations=shaped(evaluations), **{name: shaped(a) for name, a in fields.items()},
+        # No second indentation is searched for (the probes of the heated
+        # Kelvin chain's "carried" mode do not apply): none found.
+        load_ambiguous=np.zeros(grid, dtype=bool), iterations=shaped(evaluations), **{name: shaped(a) for name, a in fields.items()},
     )
 
 

@@ -263,3 +263,29 @@ def test_one_steady_state_to_dataset():
                                 viscosity=3.0)).to_dataset(material=PronyMaterial(2e6, [], [],
                                                            viscosity=3.0))
     assert bare.attrs["material_moduli"] == []
+
+
+def test_load_controlled_prony_sweep_is_the_direct_load_control():
+    """normal_force= with a Prony material (the load branch meets section 8):
+    realization by realization contact.steady_state_at_load, to the bit; no
+    fbar, which needs a single modulus G."""
+    loads, speeds = [2e-3, 0.05], [1e-4, 1e-2]
+    ds = sweeps.sweep(hurst=0.7, normal_force=loads, velocity=speeds, material=MAT, n=256,
+                      length=0.01, rms_height=0.5e-6, realizations=3, seed=5,
+                      progress=False, workers=1)
+    assert ds.mu.dims == ("hurst", "realization", "normal_force", "v0")
+    assert "fbar" not in ds.coords and "v_h" not in ds.coords
+    z = surface.self_affine(256, 0.01, 0.5e-6, 0.7, realizations=3, seed=5)
+    for r in range(3):
+        res = contact.steady_state_at_load(z[r], 0.01 / 256, loads, speeds, MAT)
+        assert res.load_attained.all() and not res.load_ambiguous.any()
+        np.testing.assert_array_equal(ds.mu.values[0, r], res.mu)
+        np.testing.assert_array_equal(ds.indentation.values[0, r], res.indentation)
+        np.testing.assert_allclose(ds.F_N.values[0, r], np.array(loads)[:, None] + 0 * res.mu,
+                                   rtol=1e-10)
+    assert (ds.n_load_attained == 3).all() and (ds.n_load_ambiguous == 0).all()
+    one = res.to_dataset(rms_height=0.5e-6, material=MAT)
+    assert one.mu.dims == ("normal_force", "v0") and "fbar" not in one.coords
+    with pytest.raises(ValueError, match="fbar.*normal_force= in N"):
+        sweeps.sweep(hurst=0.7, fbar=[1.0], velocity=speeds, material=MAT, n=256,
+                     realizations=2, progress=False)

@@ -525,3 +525,21 @@ def test_cli_bad_surface_table_names_the_key_and_writes_nothing(tmp_path, capsys
     assert status == 2
     assert key in err and allowed in err, err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["case"]
+
+
+@pytest.mark.parametrize("name", ["file-mdr", "file-profile"])
+def test_load_control_on_a_measured_surface_is_the_direct_one(name):
+    """fbar= on a measured surface (the load branch meets section 7): the
+    direct load control on the same profiles, periodic or not as the source."""
+    z, dx, periodic = _direct_profiles(name)
+    fbar, v_h = [1e-3, 0.3], [0.1, 30.0]
+    ds = sweeps.sweep(surface=_surfaces()[name], fbar=fbar, v_h=v_h, material=MAT,
+                      realizations=R, seed=3, workers=1, progress=False)
+    h, g = ds.attrs["rms_height"], float(ds.gradz[0])
+    for r in range(R):
+        res = contact.steady_state_dimensionless(z[r], dx, fbar=fbar, v_h=v_h, material=MAT,
+                                                 rms_height=h, rms_slope=g, periodic=periodic)
+        np.testing.assert_array_equal(ds.mu.values[0, r], res.mu)
+        np.testing.assert_array_equal(ds.indentation.values[0, r], res.indentation)
+    np.testing.assert_allclose(ds.normal_force.values,
+                               np.array(fbar) * 4 * MAT.shear_modulus * N * dx * h, rtol=1e-15)

@@ -256,25 +256,40 @@ MUTANTS = [
            "margins bounded on the scale of the last site's interference "
            "(negative for a single asperity)"),
     # --- the sweep's reduction over realizations ----------------------------
-    Mutant("sweep-chunk-seeds", "pyfric/sweeps.py",
-           "seed=spec.seed, first_realization=r0)", "seed=spec.seed, first_realization=0)",
+    Mutant("sweep-chunk-seeds", "pyfric/sweeps/_surfaces.py",
+           "seed=seed, first_realization=r0)", "seed=seed, first_realization=0)",
            "every chunk of a sweep starts again from realization 0"),
-    Mutant("sweep-sem-ddof0", "pyfric/sweeps.py",
-           "np.nanstd(a, axis=1, ddof=1)", "np.nanstd(a, axis=1, ddof=0)",
+    Mutant("sweep-sem-ddof0", "pyfric/sweeps/_dataset.py",
+           "np.nanstd(a, axis=axis, ddof=1)", "np.nanstd(a, axis=axis, ddof=0)",
            "standard error from the biased standard deviation"),
-    Mutant("sweep-mean-over-all", "pyfric/sweeps.py",
-           "mean = np.nanmean(a, axis=1)", "mean = np.nan_to_num(a).mean(axis=1)",
+    Mutant("sweep-mean-over-all", "pyfric/sweeps/_dataset.py",
+           "mean = np.nanmean(a, axis=axis)", "mean = np.nan_to_num(a).mean(axis=axis)",
            "ensemble mean counts realizations without contact as 0 "
-           "(reachable with d < 0 only: issue 16 item 4)"),
-    Mutant("sweep-sem-over-all", "pyfric/sweeps.py",
-           "/ np.sqrt(np.maximum(k, 1))", "/ np.sqrt(a.shape[1])",
+           "(reachable with d < 0: issue 16 item 4)"),
+    Mutant("sweep-sem-over-all", "pyfric/sweeps/_dataset.py",
+           "/ np.sqrt(np.maximum(k, 1))", "/ np.sqrt(a.shape[axis])",
            "standard error divides by all realizations, not those in contact "
-           "(reachable with d < 0 only: issue 16 item 4)"),
-    Mutant("sweep-n-contact-all", "pyfric/sweeps.py",
+           "(reachable with d < 0: issue 16 item 4)"),
+    Mutant("sweep-n-contact-all", "pyfric/sweeps/_dataset.py",
            'count = (full["contact_fraction"] > 0).sum(axis=1)',
            'count = np.isfinite(full["contact_fraction"]).sum(axis=1)',
            "n_contact counts every realization "
-           "(reachable with d < 0 only: issue 16 item 4)"),
+           "(reachable with d < 0: issue 16 item 4)"),
+    # --- load control (docs/model.md section 6) -------------------------------
+    Mutant("sweep-fbar-scale", "pyfric/sweeps/_axes.py",
+           "return 4.0 * spec.material.shear_modulus * surface.n",
+           "return 2.0 * spec.material.shear_modulus * surface.n",
+           "the sweep's fbar = F_N/(4 G L h) converted with 2 G L h"),
+    Mutant("sweep-load-flag-count", "pyfric/sweeps/_dataset.py",
+           "flag.sum(axis=1).astype(np.int64)", "flag.any(axis=1).astype(np.int64)",
+           "n_load_attained / n_load_ambiguous: 1 if any realization, not how many"),
+    Mutant("load-ambiguity-left-sign", "pyfric/load.py",
+           "left = np.any(force[:, :m] >= target[:, None], axis=1)",
+           "left = np.any(force[:, :m] < target[:, None], axis=1)",
+           "a probe below the bracket 'proves' a second crossing when F_N < the load"),
+    Mutant("load-probes-inside-bracket", "pyfric/load.py",
+           "below = lo[:, None] - delta[None, :]", "below = hi[:, None] - delta[None, :]",
+           "the lower probes start from the top of the bracket (inside it)"),
 ]
 
 

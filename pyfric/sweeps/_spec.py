@@ -168,6 +168,11 @@ def make_spec(*, surface, loads: dict, velocities: dict, material, heating,
             f"v_h needs a single relaxation time (vH = eta0 v0 gradz/(G h)), which a "
             f"{type(material).__name__} does not have: give velocity= in m/s "
             "(docs/model.md section 8)")
+    if load_axis == "fbar" and not hasattr(material, "shear_modulus"):
+        raise ValueError(
+            f"fbar = F_N/(4 G L h) needs the modulus G of a Kelvin element, which a "
+            f"{type(material).__name__} does not have: give normal_force= in N "
+            "(docs/model.md section 8)")
     if velocity_axis == "v_h" and material.viscosity == 0.0:
         raise ValueError("material.viscosity must be > 0 for dimensionless velocities v_h")
     return Spec(
