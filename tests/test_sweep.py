@@ -59,7 +59,7 @@ def test_executors_agree_bit_for_bit(reference, how):
 def test_dask_local_cluster_agrees_bit_for_bit(reference):
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  host="127.0.0.1", dashboard_address=None) as cluster, \
+                                  host="127.0.0.1", dashboard_address=":0") as cluster, \
             distributed.Client(cluster) as client:
         by_client = sweeps.sweep(**SMALL, executor=client, chunk_size=2)
         by_executor = sweeps.sweep(**SMALL, executor=client.get_executor(), chunk_size=1)
@@ -399,7 +399,7 @@ def test_cli_scheduler_runs_on_a_dask_cluster_with_the_same_checkpoints(tmp_path
     # In-process workers over real TCP: the address is what a user passes.
     with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
                                   protocol="tcp", host="127.0.0.1",
-                                  dashboard_address=None) as cluster:
+                                  dashboard_address=":0") as cluster:
         status = cli.main(["sweep", str(cfg), "--out", str(on_cluster), "--no-progress",
                            "--scheduler", cluster.scheduler_address,
                            "--checkpoint", str(ckpt)])

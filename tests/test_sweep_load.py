@@ -259,7 +259,7 @@ def test_cli_load_sweep_on_a_scheduler(loaded, tmp_path, capsys):
     out = tmp_path / "cluster.nc"
     with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
                                   protocol="tcp", host="127.0.0.1",
-                                  dashboard_address=None) as cluster:
+                                  dashboard_address=":0") as cluster:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             status = cli.main(["sweep", str(cfg), "--out", str(out), "--no-progress",

@@ -222,7 +222,7 @@ def test_executors_agree_bit_for_bit(references, name, how):
 def test_dask_local_cluster_agrees_bit_for_bit(references):
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  host="127.0.0.1", dashboard_address=None) as cluster, \
+                                  host="127.0.0.1", dashboard_address=":0") as cluster, \
             distributed.Client(cluster) as client:
         for name in ("file-mdr", "spectrum"):
             ds = sweeps.sweep(surface=_surfaces()[name], realizations=R, seed=3,
@@ -429,7 +429,7 @@ def test_cli_scheduler_with_a_file_and_a_spectrum_surface(references, tmp_path, 
     configs["spectrum"].write_text(SPECTRUM_TOML)
     with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
                                   protocol="tcp", host="127.0.0.1",
-                                  dashboard_address=None) as cluster:
+                                  dashboard_address=":0") as cluster:
         for name, cfg in configs.items():
             out, ckpt = tmp_path / f"{name}.nc", tmp_path / f"ck-{name}"
             status = cli.main(["sweep", str(cfg), "--out", str(out), "--no-progress",
