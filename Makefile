@@ -42,4 +42,4 @@ docs: $(STAMP)
 	python -m sphinx -W --keep-going -b html docs docs/_build/html
 
 clean:
-	rm -rf build $(VENV) out
+	rm -rf build $(VENV) out docs/_build docs/api/generated docs/reproduction/notebooks
