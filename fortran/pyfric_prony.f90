@@ -121,7 +121,7 @@ module pyfric_prony
     use, intrinsic :: ieee_arithmetic, only: ieee_support_underflow_control, &
                                              ieee_set_underflow_mode
     use pyfric_kinds, only: dp
-    use pyfric_prony_free, only: free_increment
+    use pyfric_prony_free, only: free_increment, increasing_order
     use pyfric_prony_runs, only: NTAB, CHUNK, MAX_ARMS, MAX_CLIP, MAX_CRIT, speed_tables, &
                                  profile_tables, build_profile, build_tables, lane_pass, &
                                  arm_sum, fixed_sum, pass_derivatives, step_check
@@ -485,19 +485,8 @@ contains
         integer, intent(in) :: m
         real(dp), intent(in) :: tau(m)
         integer, intent(out) :: perm(m)
-        integer :: i, j, k
 
-        perm = [(k, k = 1, m)]
-        do i = 2, m
-            j = i
-            do while (j > 1)
-                if (tau(perm(j - 1)) <= tau(perm(j))) exit
-                k = perm(j)
-                perm(j) = perm(j - 1)
-                perm(j - 1) = k
-                j = j - 1
-            end do
-        end do
+        call increasing_order(tau, perm)
     end subroutine arm_order
 
     !> Steady states for the grid d(nd) x v(nv) on one profile (the

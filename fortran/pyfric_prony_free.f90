@@ -9,7 +9,7 @@ module pyfric_prony_free
     implicit none
     private
 
-    public :: expm1, ramp_weight, free_increment
+    public :: expm1, ramp_weight, free_increment, increasing_order
 
     interface
         !> C99 expm1: Fortran has no intrinsic for exp(x) - 1.
@@ -21,6 +21,26 @@ module pyfric_prony_free
     end interface
 
 contains
+
+    !> perm such that x(perm) is increasing, equal values kept in their
+    !> order (insertion sort: a few dozen arms at most).
+    pure subroutine increasing_order(x, perm)
+        real(dp), intent(in) :: x(:)
+        integer, intent(out) :: perm(size(x))
+        integer :: i, j, k
+
+        perm = [(k, k = 1, size(x))]
+        do i = 2, size(x)
+            j = i
+            do while (j > 1)
+                if (x(perm(j - 1)) <= x(perm(j))) exit
+                k = perm(j)
+                perm(j) = perm(j - 1)
+                perm(j - 1) = k
+                j = j - 1
+            end do
+        end do
+    end subroutine increasing_order
 
     !> exp(x) - 1 without cancellation (C99 expm1, elementwise).
     elemental real(dp) function expm1(x)
@@ -211,17 +231,7 @@ contains
             return
         end if
         ! Arms in increasing rate.
-        perm = [(k, k = 1, m)]
-        do i = 2, m
-            j = i
-            do while (j > 1)
-                if (rate(perm(j - 1)) <= rate(perm(j))) exit
-                k = perm(j)
-                perm(j) = perm(j - 1)
-                perm(j - 1) = k
-                j = j - 1
-            end do
-        end do
+        call increasing_order(rate, perm)
         xs = rate(perm)
         if (dashpot) then
             g0 = (ginf + sum(gk)) * dt / eta_p

@@ -436,12 +436,6 @@ contains
             tb%wtmin(i, :) = max(minval(tb%wt(2 + CHUNK * (i - 1):min(1 + CHUNK * i, NTAB), :), &
                                         dim=1), 0.0_dp)
         end do
-        tb%w1w = tb%wt(1, 0)
-        tb%w1 = tb%wt(1, 1:m)
-        tb%c1 = tb%w1w + sum(tb%w1)
-        ! df = -eta_p/dt dw_old - sum_k G_k dv_k with |dv_k| <= (e_k + |p_k -
-        ! e_k|) |dx| (pyfric_prony.f90, solve_lane)
-        tb%kf = tb%eta_dt + sum(tb%gk * ((1.0_dp + tb%em1) + abs(tb%p - (1.0_dp + tb%em1))))
         ! The arms' zero-state response to the profile, its prefix sums and
         ! its force and free-compression sums (the module comment).
         ! In blocks of ZBLOCK sites: the recursion vectorised over the arms,
