@@ -224,6 +224,21 @@ MUTANTS = [
            "psk = psk + ((tb%ginf * (ln * d - range_sum(pr%pz, i1 - 1, i2)) &",
            "psk = psk + ((tb%ginf * (ln * d - range_sum(pr%pz, i1, i2)) &",
            "closed-form force sum of a skipped contact range misses its first height"),
+    # Survives tests/test_prony.py, and is NOT known to be speed-only.  The
+    # bound it breaks really is unsound: an instrumented copy skipped first
+    # chunks of contact runs (j0 = 1, arms fast enough to decay within the
+    # chunk) whose true least margin was down to 0.10 of the claimed one,
+    # twice below tau (0.984 and 0.9993 tau, so unlisted for the step
+    # check).  Nothing later re-checks a skipped chunk (grid passes never
+    # replay it), so a skipped chunk with a free site would be a wrong
+    # result.  None was found, though (about 11,000 random and constructed
+    # cases, 8-24 arms, periodic and not); in a constructed case (a cliff
+    # into a plateau with a one-site dip that ends the run) the mutated lbm
+    # was 9.0e-8 against tau 5e-10, and the chunk was still not skipped
+    # because the force bound lbf, sound and built from the same run
+    # constants c_k, was not above kf tau.  Results changed only by rounding
+    # (closed-form sums of the extra chunks: 5 of 800 random grids, at most
+    # 1.7e-16 relative in F_N); passes and contact counts never changed.
     Mutant("prony-chunk-bound-one-end", PRONY_RUNS,
            "aw = aw + max(cw(k0:k0 + 7) * tb%epow(k0:k0 + 7, j0 - 1), &",
            "aw = aw + min(cw(k0:k0 + 7) * tb%epow(k0:k0 + 7, j0 - 1), &",
