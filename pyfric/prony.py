@@ -25,7 +25,6 @@ import math
 from dataclasses import KW_ONLY, dataclass, field
 
 import numpy as np
-from scipy.optimize import nnls
 
 from . import _validate as _v
 
@@ -378,6 +377,8 @@ class PronyMaterial:
             np.column_stack([np.ones_like(omega), storage_cols]) * (unit / gp)[:, None],
             np.column_stack([np.zeros_like(omega), loss_cols]) * (unit / gpp)[:, None],
         ])
+        from scipy.optimize import nnls  # here: scipy.optimize costs 0.3-0.9 s to import
+
         coef, _ = nnls(a, np.ones(2 * f.size), maxiter=50 * a.shape[1])
         coef *= unit
         material = cls(coef[0], coef[1:], tau, shift=shift)

@@ -21,10 +21,13 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.constants import R as _GAS_CONSTANT
-from scipy.optimize import least_squares
 
 from . import _validate as _v
+
+# The gas constant R = N_A k in J/(mol K), exact in the SI since 2019
+# (scipy.constants.R, the same double; written out because importing
+# scipy.constants costs 0.15 s per `import pyfric`).
+_GAS_CONSTANT = 8.31446261815324
 
 __all__ = ["WLF", "Arrhenius", "TabulatedShift"]
 
@@ -132,6 +135,9 @@ class WLF:
 
         def residual(p):
             return -p[0] * dt / (p[1] + dt) - y
+
+        # imported here: scipy.optimize would add 0.3-0.9 s to `import pyfric`
+        from scipy.optimize import least_squares
 
         low_c2 = max(1e-9, -dt.min() * (1 + 1e-9) + 1e-9)
         sol = least_squares(residual, [c1, c2], bounds=([1e-12, low_c2], [np.inf, np.inf]),

@@ -19,8 +19,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import signal as _signal
-from scipy import special as _special
 
 from . import _validate as _v
 
@@ -45,7 +43,11 @@ def _window(window, n):
         return None
     if isinstance(window, (str, tuple)):
         try:
-            w = _signal.get_window(window, n)
+            # (scipy.signal and .special are imported where used: together
+            # they would add about 0.6 s to `import pyfric`)
+            from scipy.signal import get_window
+
+            w = get_window(window, n)
         except (ValueError, TypeError) as err:
             raise ValueError(
                 f"window must be None, a scipy.signal.get_window name such as "
@@ -178,9 +180,11 @@ def line_scan_factor(hurst) -> float:
     hurst : float
         Hurst exponent, > -1/2 (the line integral converges there).
     """
+    from scipy.special import gammaln
+
     hurst = _v.real("hurst", hurst, low=-0.5, low_open=True)
     return float(
-        np.sqrt(np.pi) * np.exp(_special.gammaln(1.0 + hurst) - _special.gammaln(0.5 + hurst))
+        np.sqrt(np.pi) * np.exp(gammaln(1.0 + hurst) - gammaln(0.5 + hurst))
     )
 
 

@@ -29,10 +29,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.constants import k as _BOLTZMANN
 
 from . import _validate as _v
 from ._kernels import thermal_solve as _thermal_solve
+
+# Boltzmann's constant in J/K, exact in the SI since 2019 (scipy.constants.k;
+# written out because importing scipy.constants costs 0.15 s per `import pyfric`).
+_BOLTZMANN = 1.380649e-23
 
 __all__ = [
     "solve_consistency",

@@ -322,3 +322,14 @@ def test_no_heating_limits():
     assert thermal.chi_rough(alpha=0.0, rms_height=H, **PAPER) == 0.0
     assert thermal.chi_rough(conductivity=np.inf, viscosity=1e4, shear_modulus=1e7,
                              alpha=0.02, rms_height=H) == 0.0
+
+
+def test_written_out_constants_are_scipys():
+    """k and R are literals (scipy.constants is slow to import); they must be
+    the same doubles as scipy's CODATA values."""
+    import scipy.constants
+
+    from pyfric import shift, thermal
+
+    assert thermal._BOLTZMANN == scipy.constants.k
+    assert shift._GAS_CONSTANT == scipy.constants.R
