@@ -16,11 +16,20 @@ not the notebooks) and restores the file.  A mutant is
 - stale      its snippet is no longer in the file (or is not unique): the
              code it targeted has changed.
 
+A mutant may consist of several edits of one file (``old`` and ``new`` as
+tuples of the same length, each snippet unique in the file): the same bug
+where the code is written more than once, e.g. the two copies of the
+heated sweep's loop body (a -> b at odd sites, b -> a at even ones).
+
 KEEP THE LIST CURRENT.  The kernels are being changed (the heated path is
 being restructured for speed, load control and light contact are being
 added): when a snippet goes stale, rewrite the mutant against the new
 code rather than dropping it, and add mutants for new code.  A stale
-mutant tests nothing.
+mutant tests nothing.  ``--check`` (and ``--list``, which marks them) finds
+stale mutants in a second without building anything.  A snippet can also
+drift without going stale: when code is duplicated for speed, it may still
+match the copy that a minor path uses (check what each snippet hits after
+a restructuring, not only that it is found).
 
 The scratch tree (default ``build/mutants/`` of the repository, which git
 ignores) is reused between runs: ``src/`` is the copy (only changed files
@@ -33,7 +42,8 @@ rebuild of the file it touches, and one more to restore it.
 Usage (from the repository, with the project's .venv set up)::
 
     .venv/bin/python tools/mutants.py               # every mutant
-    .venv/bin/python tools/mutants.py --list        # the list only
+    .venv/bin/python tools/mutants.py --list        # the list only (stale ones marked)
+    .venv/bin/python tools/mutants.py --check       # only the stale ones; exit 1 if any
     .venv/bin/python tools/mutants.py carried-decay-own-site start-site-plus-one
 
 Exit status 0 when every mutant that applied was killed, 1 otherwise.
@@ -64,9 +74,17 @@ PRONY_RUNS = "fortran/pyfric_prony_runs.f90"
 class Mutant:
     name: str
     path: str  # relative to the repository
-    old: str   # exact snippet, unique in the file
-    new: str
+    old: str | tuple[str, ...]  # exact snippet(s), each unique in the file
+    new: str | tuple[str, ...]  # replacement(s), one per snippet
     why: str
+
+    def edits(self) -> list[tuple[str, str]]:
+        """The (old, new) pairs of this mutant, in order."""
+        olds = (self.old,) if isinstance(self.old, str) else tuple(self.old)
+        news = (self.new,) if isinstance(self.new, str) else tuple(self.new)
+        if len(olds) != len(news):
+            raise ValueError(f"mutant {self.name}: {len(olds)} snippets, {len(news)} replacements")
+        return list(zip(olds, news))
 
 
 MUTANTS = [
@@ -414,20 +432,65 @@ class Scratch:
 # Running the mutants
 # --------------------------------------------------------------------------
 
+def staleness(text: str, m: Mutant) -> str | None:
+    """Why mutant m cannot be applied to the file's text; None if it can."""
+    problems = []
+    for k, (old, new) in enumerate(m.edits(), start=1):
+        which = f"snippet {k}" if not isinstance(m.old, str) else "snippet"
+        count = text.count(old)
+        if count != 1:
+            problems.append(f"{which} found {count} times" if count else f"{which} not found")
+        elif old == new:
+            problems.append(f"{which}: replacement is the same text")
+    return "; ".join(problems) or None
+
+
+def mutated(text: str, m: Mutant) -> str | None:
+    """The file's text with mutant m in it; None if m is stale (or its edits overlap)."""
+    if staleness(text, m) is not None:
+        return None
+    for old, new in m.edits():
+        if text.count(old) != 1:  # an earlier edit changed this snippet
+            return None
+        text = text.replace(old, new)
+    return text
+
+
+def stale_mutants(repo: Path, mutants) -> list[tuple[Mutant, str]]:
+    """(mutant, reason) for every mutant that cannot be applied to repo's working tree."""
+    out = []
+    for m in mutants:
+        path = repo / m.path
+        if not path.is_file():
+            out.append((m, f"{m.path} does not exist"))
+            continue
+        reason = staleness(path.read_text(), m)
+        if reason is None and mutated(path.read_text(), m) is None:
+            reason = "its edits overlap"
+        if reason is not None:
+            out.append((m, reason))
+    return out
+
+
 def apply(src: Path, m: Mutant) -> str | None:
     """Write mutant m into the scratch copy; the original text, None if stale."""
     path = src / m.path
     text = path.read_text()
-    if text.count(m.old) != 1:
+    new_text = mutated(text, m)
+    if new_text is None:
         return None
-    path.write_text(text.replace(m.old, m.new))
+    path.write_text(new_text)
     return text
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("names", nargs="*", help="run only these mutants")
-    parser.add_argument("--list", action="store_true", help="print the mutants and exit")
+    parser.add_argument("--list", action="store_true",
+                        help="print the mutants (stale ones marked) and exit")
+    parser.add_argument("--check", action="store_true",
+                        help="print the stale mutants (snippet missing or not unique in the "
+                             "working tree) without building or running anything; exit 1 if any")
     parser.add_argument("--scratch", type=Path, help="scratch directory (default build/mutants)")
     parser.add_argument("--all", action="store_true",
                         help="run the whole suite for each mutant and count the failing "
@@ -438,10 +501,6 @@ def main(argv=None) -> int:
 
     names = [m.name for m in MUTANTS]
     assert len(set(names)) == len(names), "mutant names must be unique"
-    if args.list:
-        for m in MUTANTS:
-            print(f"{m.name:32s} {m.path:28s} {m.why}")
-        return 0
     unknown = set(args.names) - set(names)
     if unknown:
         parser.error(f"unknown mutant(s): {', '.join(sorted(unknown))}")
@@ -449,6 +508,18 @@ def main(argv=None) -> int:
 
     repo = Path(_run(["git", "rev-parse", "--show-toplevel"],
                      cwd=Path(__file__).resolve().parent).stdout.strip())
+    if args.list or args.check:
+        stale = dict((m.name, reason) for m, reason in stale_mutants(repo, chosen))
+        if args.list:
+            for m in chosen:
+                mark = "STALE " if m.name in stale else ""
+                print(f"{mark}{m.name:32s} {m.path:28s} {m.why}")
+        else:
+            for m in chosen:
+                if m.name in stale:
+                    print(f"stale  {m.name:32s} {m.path:28s} {stale[m.name]}")
+            print(f"{len(stale)} stale of {len(chosen)} mutants")
+        return 1 if stale and args.check else 0
     python = args.python or repo / ".venv" / "bin" / "python"
     if not python.exists():
         parser.error(f"{python} not found: run `make setup` first, or pass --python")
