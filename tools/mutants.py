@@ -147,7 +147,7 @@ MUTANTS = [
            "i0 = minloc(z0, dim=1)", "i0 = maxloc(z0, dim=1)",
            "one-pass sweep starts at the highest site, not the deepest"),
     Mutant("slopes-not-in-visiting-order", CHAIN,
-           "        ss = slope(order)\n", "        ss = slope\n",
+           "ss(1:n) = slope(order)", "ss(1:n) = slope",
            "grid sweep pairs site i's state with another site's slope"),
     Mutant("heated-start-decay-first-site", CHAIN,
            "call start_state(periodic, bd(:, q) - zs(n), rate_decay(n, wait_slot(q)), &",
@@ -209,6 +209,54 @@ MUTANTS = [
            "a(i) = log(1.0_dp + x(i))",
            "Lambert W: the polynomial guess replaced by log(1 + phi), one correction "
            "not enough (was winitzki-guess-dropped)"),
+    # --- the heated lanes: sweep_heated (its loop body is written twice,
+    # a -> b and b -> a), rates only where a lane can touch, the ring of
+    # rates, the largest xi from the steepest contact site, rates reused by
+    # load control.  carried-decay-own-site, heated-damper-sign and
+    # heated-no-clip hit kelvin_step, which only the profile uses now.
+    Mutant("heated-lanes-carried-decay-own-site", CHAIN,
+           ("wf = aw(l, k) * ae(l, k)", "wf = bw(l, k) * be(l, k)"),
+           ("wf = aw(l, k) * de", "wf = bw(l, k) * de"),
+           "heated lanes' free step uses each site's own decay factor, not the last contact's"),
+    Mutant("heated-lanes-damper-sign", CHAIN,
+           ("p = max(g + r * (g - aw(l, k)), 0.0_dp)", "p = max(g + r * (g - bw(l, k)), 0.0_dp)"),
+           ("p = max(g + r * (aw(l, k) - g), 0.0_dp)", "p = max(g + r * (bw(l, k) - g), 0.0_dp)"),
+           "heated lanes' eq 13: damper force with the wrong sign"),
+    Mutant("heated-lanes-no-clip", CHAIN,
+           ("p = max(g + r * (g - aw(l, k)), 0.0_dp)", "p = max(g + r * (g - bw(l, k)), 0.0_dp)"),
+           ("p = g + r * (g - aw(l, k))", "p = g + r * (g - bw(l, k))"),
+           "heated lanes' contact force not clipped at 0 (adhesion)"),
+    Mutant("heated-rates-below-smallest-d", CHAIN,
+           "maxval(d(by_velocity(first(j):first(j + 1) - 1))), &",
+           "minval(d(by_velocity(first(j):first(j + 1) - 1))), &",
+           "a velocity's rates only where its shallowest lane can touch: deeper lanes "
+           "meet ambient rates at heated sites"),
+    Mutant("heated-ring-one-slot-short", CHAIN,
+           "s = mod(nheated, HEATED_GROUPS) + 1", "s = mod(nheated, HEATED_GROUPS - 1) + 1",
+           "ring of heated rates one column short: a velocity's rates overwrite those of "
+           "one whose vectors still wait"),
+    Mutant("odd-n-padding-touchable", CHAIN,
+           "zs(n2) = huge(1.0_dp)", "zs(n2) = 0.0_dp",
+           "the site appended to an odd profile for sweep_heated at height 0, which "
+           "lanes with d > 0 touch"),
+    Mutant("ximax-last-contact-slope", CHAIN,
+           ("bxm(l, k) = merge(max(axm(l, k), si2), axm(l, k), m)",
+            "axm(l, k) = merge(max(bxm(l, k), si2), bxm(l, k), m)"),
+           ("bxm(l, k) = merge(si2, axm(l, k), m)",
+            "axm(l, k) = merge(si2, bxm(l, k), m)"),
+           "largest xi solved for the last contact site's slope, not the steepest's"),
+    Mutant("rated-slopes-not-in-visiting-order", CHAIN,
+           "        ss = slope(order)\n", "        ss = slope\n",
+           "chain_rates (load control's rates) from another site's slope"),
+    Mutant("load-rates-carried-for-ambient", "pyfric/contact.py",
+           'heat_coef=material.heat_coefficient, ambient=int(mode == "ambient"),\n'
+           '        nr=z0.size + z0.size % 2,',
+           'heat_coef=material.heat_coefficient, ambient=0,\n'
+           '        nr=z0.size + z0.size % 2,',
+           "load control with heating='ambient' reuses rates computed for 'carried'"),
+    Mutant("lambert-block-lone-large-value", THERMAL_F90,
+           "if (nlarge > 0) then", "if (nlarge > 1) then",
+           "Lambert W: a block with a single phi > 1/64 takes the small-phi series for it"),
     Mutant("cone-eq46-denominator", "pyfric/thermal.py",
            "return (4.0 * v - v2) / (2.0 + v2)", "return (4.0 * v - v2) / (2.0 + v)",
            "eq 46 with 2 + vc in the denominator"),
