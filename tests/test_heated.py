@@ -70,6 +70,20 @@ def test_heated_one_pass_equals_sweep_from_rest(rings, mat, mode):
 
 
 @pytest.mark.parametrize("mode", ["carried", "ambient"])
+def test_heated_odd_ring_equals_sweep_from_rest(rings, mode):
+    """An odd number of sites: the heated sweep takes sites in pairs and
+    appends one that no lane may touch (docs/model.md section 3 has no such
+    site).  Every total against the reference, which knows nothing of it,
+    from light contact to full, on two rings of 999 sites."""
+    odd = rings[:2, :999]
+    ref = _reference(rings=odd, mat=HOT, mode=mode)
+    assert np.all(ref["nc"][:, 1:, :] > 0) and np.any(ref["nc"] == odd.shape[1])
+    for r, z0 in enumerate(odd):
+        res = contact.steady_state(z0, DX, D_GRID, V_GRID, HOT, heating=mode)
+        assert_state_matches(res, ref, r, alpha=HOT.alpha)
+
+
+@pytest.mark.parametrize("mode", ["carried", "ambient"])
 def test_heated_profile_site_by_site(rings, mode):
     """steady_profile: every site's state against the reference (light contact)."""
     d_grid, v_grid = D_GRID[:2], np.array([3e-3, 1.0, 30.0])
