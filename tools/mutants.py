@@ -16,11 +16,20 @@ not the notebooks) and restores the file.  A mutant is
 - stale      its snippet is no longer in the file (or is not unique): the
              code it targeted has changed.
 
+A mutant may consist of several edits of one file (``old`` and ``new`` as
+tuples of the same length, each snippet unique in the file): the same bug
+where the code is written more than once, e.g. the two copies of the
+heated sweep's loop body (a -> b at odd sites, b -> a at even ones).
+
 KEEP THE LIST CURRENT.  The kernels are being changed (the heated path is
 being restructured for speed, load control and light contact are being
 added): when a snippet goes stale, rewrite the mutant against the new
 code rather than dropping it, and add mutants for new code.  A stale
-mutant tests nothing.
+mutant tests nothing.  ``--check`` (and ``--list``, which marks them) finds
+stale mutants in a second without building anything.  A snippet can also
+drift without going stale: when code is duplicated for speed, it may still
+match the copy that a minor path uses (check what each snippet hits after
+a restructuring, not only that it is found).
 
 The scratch tree (default ``build/mutants/`` of the repository, which git
 ignores) is reused between runs: ``src/`` is the copy (only changed files
@@ -33,7 +42,8 @@ rebuild of the file it touches, and one more to restore it.
 Usage (from the repository, with the project's .venv set up)::
 
     .venv/bin/python tools/mutants.py               # every mutant
-    .venv/bin/python tools/mutants.py --list        # the list only
+    .venv/bin/python tools/mutants.py --list        # the list only (stale ones marked)
+    .venv/bin/python tools/mutants.py --check       # only the stale ones; exit 1 if any
     .venv/bin/python tools/mutants.py carried-decay-own-site start-site-plus-one
 
 Exit status 0 when every mutant that applied was killed, 1 otherwise.
@@ -64,9 +74,17 @@ PRONY_RUNS = "fortran/pyfric_prony_runs.f90"
 class Mutant:
     name: str
     path: str  # relative to the repository
-    old: str   # exact snippet, unique in the file
-    new: str
+    old: str | tuple[str, ...]  # exact snippet(s), each unique in the file
+    new: str | tuple[str, ...]  # replacement(s), one per snippet
     why: str
+
+    def edits(self) -> list[tuple[str, str]]:
+        """The (old, new) pairs of this mutant, in order."""
+        olds = (self.old,) if isinstance(self.old, str) else tuple(self.old)
+        news = (self.new,) if isinstance(self.new, str) else tuple(self.new)
+        if len(olds) != len(news):
+            raise ValueError(f"mutant {self.name}: {len(olds)} snippets, {len(news)} replacements")
+        return list(zip(olds, news))
 
 
 MUTANTS = [
@@ -129,37 +147,51 @@ MUTANTS = [
            "i0 = minloc(z0, dim=1)", "i0 = maxloc(z0, dim=1)",
            "one-pass sweep starts at the highest site, not the deepest"),
     Mutant("slopes-not-in-visiting-order", CHAIN,
-           "        ss = slope(order)\n", "        ss = slope\n",
+           "ss(1:n) = slope(order)", "ss(1:n) = slope",
            "grid sweep pairs site i's state with another site's slope"),
     Mutant("heated-start-decay-first-site", CHAIN,
-           "call start_state(periodic, d - zs(n), decay(n), decay0, w, ec)",
-           "call start_state(periodic, d - zs(n), decay(1), decay0, w, ec)",
-           "heated grid start state takes the first visited site's decay, not the deepest's"),
+           "call start_state(periodic, bd(:, q) - zs(n), rate_decay(n, wait_slot(q)), &",
+           "call start_state(periodic, bd(:, q) - zs(n), rate_decay(1, wait_slot(q)), &",
+           "heated lanes' start state takes the first visited site's decay, not the deepest's"),
+    Mutant("heated-profile-start-decay-first-site", CHAIN,
+           "call start_state(periodic, d - zs(n), decay(n), decay0, wl, ec)",
+           "call start_state(periodic, d - zs(n), decay(1), decay0, wl, ec)",
+           "heated profile's start state takes the first visited site's decay, not the deepest's"),
     Mutant("profile-slopes-not-in-visiting-order", CHAIN,
-           "call site_rates(n, slope(order), v, dx,", "call site_rates(n, slope, v, dx,",
+           "call site_rates(n, z0(order), slope(order), d, v,",
+           "call site_rates(n, z0(order), slope, d, v,",
            "heated profile: site rates from another site's slope"),
     Mutant("heated-fx-abs-slope", CHAIN,
-           "pxs(l) = pxs(l) + p * ss(step)", "pxs(l) = pxs(l) + p * abs(ss(step))",
-           "heated eq 20: F_x sums f*|slope|"),
+           ("bpx(l, k) = merge(apx(l, k) + p * si, apx(l, k), m)",
+            "apx(l, k) = merge(bpx(l, k) + p * si, bpx(l, k), m)"),
+           ("bpx(l, k) = merge(apx(l, k) + p * abs(si), apx(l, k), m)",
+            "apx(l, k) = merge(bpx(l, k) + p * abs(si), bpx(l, k), m)"),
+           "heated eq 20: F_x sums f*|slope| (both copies of sweep_heated's body)"),
     Mutant("iso-s2-all-sites", CHAIN,
            "s2(l) = s2(l) + c * si2", "s2(l) = s2(l) + si2",
            "isothermal eq 23 sums slope^2 over every site"),
     # --- temperature ---------------------------------------------------------
     Mutant("phi-linear-in-v", CHAIN,
-           "heat_coef * v**2 * slope**2", "heat_coef * v * slope**2",
-           "phi = 2 alpha eta0 v0 s^2/lambda (v0 not squared)"),
+           ("c = heat_coef * v**2", "wait_c(nwait) = heat_coef * v(j)**2"),
+           ("c = heat_coef * v", "wait_c(nwait) = heat_coef * v(j)"),
+           "phi = 2 alpha eta0 v0 s^2/lambda (v0 not squared; site rates and the "
+           "largest xi's solve)"),
     Mutant("activation-sign", CHAIN,
-           "viscosity * exp(-xi)", "viscosity * exp(xi)",
-           "heating raises the viscosity (eta0 exp(+xi))"),
+           "call lambert_block(phi, bxi, e, inv_e)", "call lambert_block(phi, bxi, inv_e, e)",
+           "heating raises the viscosity (eta0 exp(+xi): exp(xi) taken for exp(-xi) "
+           "in tau/dt and the decay factor)"),
     Mutant("ambient-ignored", CHAIN,
-           "if (ambient) decay = decay0", "if (.false.) decay = decay0",
+           "if (.not. ambient) then", "if (.true.) then",
            "heating='ambient' relaxes with the last contact's viscosity"),
     Mutant("heated-as-isothermal", CHAIN,
-           "heated = any(xi /= 0.0_dp) .or. any(decay /= decay0)", "heated = .false.",
+           "heated = any(xi /= 0.0_dp)", "heated = .false.",
            "heated velocities of the grid go to the isothermal sweep"),
     Mutant("ximax-all-sites", CHAIN,
-           "ximax(l) = max(ximax(l), c * xi(step))", "ximax(l) = max(ximax(l), xi(step))",
-           "max temperature rise over every site, not the contact sites"),
+           ("bxm(l, k) = merge(max(axm(l, k), si2), axm(l, k), m)",
+            "axm(l, k) = merge(max(bxm(l, k), si2), bxm(l, k), m)"),
+           ("bxm(l, k) = max(axm(l, k), si2)",
+            "axm(l, k) = max(bxm(l, k), si2)"),
+           "max temperature rise from the steepest of every site, not of the contact sites"),
     Mutant("xi-at-free-sites", CHAIN,
            "xi(order) = xs * cs", "xi(order) = xs",
            "profile reports a temperature rise at free sites"),
@@ -170,13 +202,65 @@ MUTANTS = [
            "return 2.0 * self.alpha * self.viscosity / self.conductivity",
            "return self.alpha * self.viscosity / self.conductivity",
            "heat coefficient alpha eta0/lambda (factor 2 of eq 49 lost)"),
-    Mutant("newton-step-damped", THERMAL_F90,
-           "w = w - w / (1.0_dp + w) * (w - log(phi / w))",
-           "w = w - w / (2.0_dp + w) * (w - log(phi / w))",
-           "Lambert W: a damped Newton step, not converged in 3 steps"),
-    Mutant("winitzki-guess-dropped", THERMAL_F90,
-           "w = l1 * (1.0_dp - log(1.0_dp + l1) / (2.0_dp + l1))", "w = l1",
-           "Lambert W: Newton from log(1 + phi), 3 steps not enough"),
+    # (the Newton steps and the Winitzki guess are gone: the solver is a
+    # guess and one series correction whose first term is the Newton step)
+    Mutant("lambert-correction-damped", THERMAL_F90,
+           "r = 1.0_dp / (1.0_dp + a)", "r = 1.0_dp / (2.0_dp + a)",
+           "Lambert W: the correction about the guess a with the damped Newton factor "
+           "1/(2 + a) (was newton-step-damped)"),
+    Mutant("lambert-guess-dropped", THERMAL_F90,
+           "a(i) = horner_guess((min(t(i), GUESS_T_MAX) - GUESS_CENTRE) * (1.0_dp / GUESS_HALF))",
+           "a(i) = log(1.0_dp + x(i))",
+           "Lambert W: the polynomial guess replaced by log(1 + phi), one correction "
+           "not enough (was winitzki-guess-dropped)"),
+    # --- the heated lanes: sweep_heated (its loop body is written twice,
+    # a -> b and b -> a), rates only where a lane can touch, the ring of
+    # rates, the largest xi from the steepest contact site, rates reused by
+    # load control.  carried-decay-own-site, heated-damper-sign and
+    # heated-no-clip hit kelvin_step, which only the profile uses now.
+    Mutant("heated-lanes-carried-decay-own-site", CHAIN,
+           ("wf = aw(l, k) * ae(l, k)", "wf = bw(l, k) * be(l, k)"),
+           ("wf = aw(l, k) * de", "wf = bw(l, k) * de"),
+           "heated lanes' free step uses each site's own decay factor, not the last contact's"),
+    Mutant("heated-lanes-damper-sign", CHAIN,
+           ("p = max(g + r * (g - aw(l, k)), 0.0_dp)", "p = max(g + r * (g - bw(l, k)), 0.0_dp)"),
+           ("p = max(g + r * (aw(l, k) - g), 0.0_dp)", "p = max(g + r * (bw(l, k) - g), 0.0_dp)"),
+           "heated lanes' eq 13: damper force with the wrong sign"),
+    Mutant("heated-lanes-no-clip", CHAIN,
+           ("p = max(g + r * (g - aw(l, k)), 0.0_dp)", "p = max(g + r * (g - bw(l, k)), 0.0_dp)"),
+           ("p = g + r * (g - aw(l, k))", "p = g + r * (g - bw(l, k))"),
+           "heated lanes' contact force not clipped at 0 (adhesion)"),
+    Mutant("heated-rates-below-smallest-d", CHAIN,
+           "maxval(d(by_velocity(first(j):first(j + 1) - 1))), &",
+           "minval(d(by_velocity(first(j):first(j + 1) - 1))), &",
+           "a velocity's rates only where its shallowest lane can touch: deeper lanes "
+           "meet ambient rates at heated sites"),
+    Mutant("heated-ring-one-slot-short", CHAIN,
+           "s = mod(nheated, HEATED_GROUPS) + 1", "s = mod(nheated, HEATED_GROUPS - 1) + 1",
+           "ring of heated rates one column short: a velocity's rates overwrite those of "
+           "one whose vectors still wait"),
+    Mutant("odd-n-padding-touchable", CHAIN,
+           "zs(n2) = huge(1.0_dp)", "zs(n2) = 0.0_dp",
+           "the site appended to an odd profile for sweep_heated at height 0, which "
+           "lanes with d > 0 touch"),
+    Mutant("ximax-last-contact-slope", CHAIN,
+           ("bxm(l, k) = merge(max(axm(l, k), si2), axm(l, k), m)",
+            "axm(l, k) = merge(max(bxm(l, k), si2), bxm(l, k), m)"),
+           ("bxm(l, k) = merge(si2, axm(l, k), m)",
+            "axm(l, k) = merge(si2, bxm(l, k), m)"),
+           "largest xi solved for the last contact site's slope, not the steepest's"),
+    Mutant("rated-slopes-not-in-visiting-order", CHAIN,
+           "        ss = slope(order)\n", "        ss = slope\n",
+           "chain_rates (load control's rates) from another site's slope"),
+    Mutant("load-rates-carried-for-ambient", "pyfric/contact.py",
+           'heat_coef=material.heat_coefficient, ambient=int(mode == "ambient"),\n'
+           '        nr=z0.size + z0.size % 2,',
+           'heat_coef=material.heat_coefficient, ambient=0,\n'
+           '        nr=z0.size + z0.size % 2,',
+           "load control with heating='ambient' reuses rates computed for 'carried'"),
+    Mutant("lambert-block-lone-large-value", THERMAL_F90,
+           "if (nlarge > 0) then", "if (nlarge > 1) then",
+           "Lambert W: a block with a single phi > 1/64 takes the small-phi series for it"),
     Mutant("cone-eq46-denominator", "pyfric/thermal.py",
            "return (4.0 * v - v2) / (2.0 + v2)", "return (4.0 * v - v2) / (2.0 + v)",
            "eq 46 with 2 + vc in the denominator"),
@@ -429,20 +513,65 @@ class Scratch:
 # Running the mutants
 # --------------------------------------------------------------------------
 
+def staleness(text: str, m: Mutant) -> str | None:
+    """Why mutant m cannot be applied to the file's text; None if it can."""
+    problems = []
+    for k, (old, new) in enumerate(m.edits(), start=1):
+        which = f"snippet {k}" if not isinstance(m.old, str) else "snippet"
+        count = text.count(old)
+        if count != 1:
+            problems.append(f"{which} found {count} times" if count else f"{which} not found")
+        elif old == new:
+            problems.append(f"{which}: replacement is the same text")
+    return "; ".join(problems) or None
+
+
+def mutated(text: str, m: Mutant) -> str | None:
+    """The file's text with mutant m in it; None if m is stale (or its edits overlap)."""
+    if staleness(text, m) is not None:
+        return None
+    for old, new in m.edits():
+        if text.count(old) != 1:  # an earlier edit changed this snippet
+            return None
+        text = text.replace(old, new)
+    return text
+
+
+def stale_mutants(repo: Path, mutants) -> list[tuple[Mutant, str]]:
+    """(mutant, reason) for every mutant that cannot be applied to repo's working tree."""
+    out = []
+    for m in mutants:
+        path = repo / m.path
+        if not path.is_file():
+            out.append((m, f"{m.path} does not exist"))
+            continue
+        reason = staleness(path.read_text(), m)
+        if reason is None and mutated(path.read_text(), m) is None:
+            reason = "its edits overlap"
+        if reason is not None:
+            out.append((m, reason))
+    return out
+
+
 def apply(src: Path, m: Mutant) -> str | None:
     """Write mutant m into the scratch copy; the original text, None if stale."""
     path = src / m.path
     text = path.read_text()
-    if text.count(m.old) != 1:
+    new_text = mutated(text, m)
+    if new_text is None:
         return None
-    path.write_text(text.replace(m.old, m.new))
+    path.write_text(new_text)
     return text
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("names", nargs="*", help="run only these mutants")
-    parser.add_argument("--list", action="store_true", help="print the mutants and exit")
+    parser.add_argument("--list", action="store_true",
+                        help="print the mutants (stale ones marked) and exit")
+    parser.add_argument("--check", action="store_true",
+                        help="print the stale mutants (snippet missing or not unique in the "
+                             "working tree) without building or running anything; exit 1 if any")
     parser.add_argument("--scratch", type=Path, help="scratch directory (default build/mutants)")
     parser.add_argument("--all", action="store_true",
                         help="run the whole suite for each mutant and count the failing "
@@ -453,10 +582,6 @@ def main(argv=None) -> int:
 
     names = [m.name for m in MUTANTS]
     assert len(set(names)) == len(names), "mutant names must be unique"
-    if args.list:
-        for m in MUTANTS:
-            print(f"{m.name:32s} {m.path:28s} {m.why}")
-        return 0
     unknown = set(args.names) - set(names)
     if unknown:
         parser.error(f"unknown mutant(s): {', '.join(sorted(unknown))}")
@@ -464,6 +589,18 @@ def main(argv=None) -> int:
 
     repo = Path(_run(["git", "rev-parse", "--show-toplevel"],
                      cwd=Path(__file__).resolve().parent).stdout.strip())
+    if args.list or args.check:
+        stale = dict((m.name, reason) for m, reason in stale_mutants(repo, chosen))
+        if args.list:
+            for m in chosen:
+                mark = "STALE " if m.name in stale else ""
+                print(f"{mark}{m.name:32s} {m.path:28s} {m.why}")
+        else:
+            for m in chosen:
+                if m.name in stale:
+                    print(f"stale  {m.name:32s} {m.path:28s} {stale[m.name]}")
+            print(f"{len(stale)} stale of {len(chosen)} mutants")
+        return 1 if stale and args.check else 0
     python = args.python or repo / ".venv" / "bin" / "python"
     if not python.exists():
         parser.error(f"{python} not found: run `make setup` first, or pass --python")
