@@ -42,7 +42,9 @@ def test_one_pass_equals_sweep_from_rest(rough, start):
     """
     rings = _rings(rough)
     d_grid = np.array([0.0, 0.2e-6, 0.8e-6, 2e-6])
-    v_grid = np.array([0.0, 1e-4, 3e-3, 0.1, 5.0, 30.0, 100.0])
+    # 6e-4 m/s: dt/tau = 3.3, a free site keeps exp(-3.3) = 4 % of its
+    # compression for the next step (a decay cut off too early loses it).
+    v_grid = np.array([0.0, 1e-4, 6e-4, 3e-3, 0.1, 5.0, 30.0, 100.0])
     ref = _reference(rings, d_grid, v_grid, start=start)
     for r, z0 in enumerate(rings):
         assert_state_matches(contact.steady_state(z0, DX, d_grid, v_grid, MAT), ref, r)

@@ -278,12 +278,16 @@ def test_totals_equal_the_site_sums_of_a_final_pass(rough, dashpot):
     relaxation times (the bounds take the arms eight at a time), light to
     full contact (the light cases have clipped sites, some far below
     zero)."""
-    rng = np.random.default_rng(5 + 10 * dashpot)
     slope = (np.roll(rough, -1) - rough) / DX
-    arms = []
-    for _ in range(5):
-        mat, v = _random_material_and_speed(rng, dashpot, most_arms=12)
-        arms.append(mat.n_arms)
+    # Four 1-7 arm cases (among them light contact with sites clipped far
+    # below zero, which a clip list that misses them gets wrong), then five
+    # of 1-12 arms, from their own stream so that adding them left the
+    # first four as they were.
+    rng, rng_many = (np.random.default_rng(seed + 10 * dashpot) for seed in (5, 7))
+    cases = [_random_material_and_speed(rng, dashpot) for _ in range(4)]
+    cases += [_random_material_and_speed(rng_many, dashpot, most_arms=12) for _ in range(5)]
+    arms = [mat.n_arms for mat, _ in cases]
+    for mat, v in cases:
         for dd in (0.02 * H, 0.5 * H, 5 * H):
             r = contact.steady_state(rough, DX, dd, v, mat)
             p = contact.steady_profile(rough, DX, dd, v, mat)
