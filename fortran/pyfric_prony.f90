@@ -45,18 +45,19 @@
 !> 1e-3 of the largest interference; a step is accepted when every margin
 !> exceeds twice its bound, or when |dl| < tau and the listed margins'
 !> exact changes (the step carried through the runs) stay below them.  On
-!> the benchmark grid (10 arms) 22% of the cases take one pass and nearly
-!> all others two: the first contact set differs from the fixed point's
-!> near the start of the pass, in the arms that remember x_0.
+!> the benchmark grid (10 arms) 30% of the cases take one pass, 67% two and
+!> 2% three (1.72 per case): the first contact set differs from the fixed
+!> point's near the start of the pass, in the arms that remember x_0.
 !>
 !> The guess (guess_arms): in the steady state every arm's mean over the
 !> pass equals the mean compression; an arm much slower than a pass sits
 !> there, a fast one follows w to g_max at the deepest site.  The mean is
 !> taken from the frozen-arm model (free sites at the plateau of E**NTAB),
-!> solved exactly on the sorted profile, and every arm filters the
-!> resulting compression over the sites before the deepest one (first
-!> Newton step 3.5e-2 g_max, median, instead of 0.76 from the mean
-!> interference).
+!> solved exactly on the sorted profile, and every arm is its own periodic
+!> filter of the resulting compression over the whole pass (first Newton
+!> step 3.9e-3 g_max, median, instead of 3.5e-2 with the NTAB sites before
+!> the deepest one filtered and the rest at the mean, and 0.76 from the
+!> mean interference).
 !>
 !> Only the columns of P - I that matter are built.  The pass starts after
 !> the deepest site; when it also ends in contact there (always, see
@@ -121,7 +122,7 @@ module pyfric_prony
     use, intrinsic :: ieee_arithmetic, only: ieee_support_underflow_control, &
                                              ieee_set_underflow_mode
     use pyfric_kinds, only: dp
-    use pyfric_prony_free, only: free_increment, increasing_order
+    use pyfric_prony_free, only: free_increment, increasing_order, expm1
     use pyfric_prony_runs, only: NTAB, CHUNK, MAX_ARMS, MAX_CLIP, MAX_CRIT, speed_tables, &
                                  profile_tables, build_profile, build_tables, lane_pass, &
                                  arm_sum, fixed_sum, pass_derivatives, step_check
@@ -389,18 +390,23 @@ contains
     !> the frozen-arm model: free sites keep rho U (rho the free plateau,
     !> the w row sum of E**NTAB), so U = mean(max(g, rho U)), solved
     !> exactly on the sorted profile (zsort ascending, csort its prefix
-    !> sums).  Each arm is then its own filter of w = max(g, rho U) over
-    !> the NTAB sites before the deepest one (the contact step's weights),
-    !> the rest of its memory at U.  A guess only: the Newton steps do not
-    !> depend on it, their number does (measured on the benchmark grid:
-    !> 2.9 passes per case from the mean interference, 2.2 from this).
+    !> sums).  Each arm is then the periodic response of its own filter
+    !> (the contact step's weights) to w = max(g, rho U) over the whole
+    !> pass: exactly over the NTAB sites before the deepest one, by block
+    !> means further back, where the weights e_k**j vary little within a
+    !> block for the arms that still remember them.  A guess only: the
+    !> Newton steps do not depend on it, their number does (measured on
+    !> the benchmark grid: 2.9 passes per case from the mean interference,
+    !> 1.95 with the NTAB sites filtered and the rest of each arm's memory
+    !> at U, 1.72 from this).
     pure subroutine guess_arms(tb, pr, d, u)
         type(speed_tables), intent(in) :: tb
         type(profile_tables), intent(in) :: pr
         real(dp), intent(in) :: d
         real(dp), intent(out) :: u(tb%m)
         real(dp) :: rho, plateau, w0(0:NTAB + CHUNK), w1(0:NTAB + CHUNK), acc(CHUNK), acb(CHUNK)
-        integer :: lo, hi, k, j, jm, m, n
+        real(dp) :: eb(MAX_ARMS), geo(MAX_ARMS), s0, s1, den
+        integer :: lo, hi, k, j, jm, jb, m, n, prev, bl, bh
 
         n = pr%n
         rho = tb%rho
@@ -417,15 +423,22 @@ contains
             end if
         end do
         plateau = rho * plateau_u(lo)
-        ! u_k = a_k sum_j e_k**j w1_j + q_k sum_j e_k**j w0_j + e_k**jm U with
-        ! w0_j = w(n - j), w1_j = w(n - j - 1): dot products over the sites,
-        ! CHUNK at a time in fixed order.
-        jm = min(n - 1, NTAB)
+        ! The periodic response of each arm to w = max(g, rho U) over the
+        ! whole pass (its filter is linear in w):
+        !   u_k = sum_j e_k**j (a_k w1_j + q_k w0_j) / (1 - e_k**n),
+        ! w0_j = w(n - j), w1_j = w(n - j - 1) (periodic), j = 0..n-1: the
+        ! first NTAB sites as dot products (CHUNK at a time, fixed order),
+        ! each later block of NTAB sites by its mean w (its weight e_k**j
+        ! summed in closed form; the block's sum of w from its sorted
+        ! heights, pr%bsort): O(m NTAB + (n / NTAB) (m + log NTAB)).
         m = tb%m
+        jm = min(NTAB, n)
         do j = 0, jm - 1
             w0(j) = max(d - pr%zs(n - j), plateau)
-            w1(j) = max(d - pr%zs(n - j - 1), plateau)
+            w1(j) = max(d - pr%zs(max(n - j - 1, 1)), plateau)
         end do
+        ! (a profile of at most NTAB sites: w1 wraps to site n)
+        if (jm == n) w1(n - 1) = w0(0)
         w0(jm:) = 0.0_dp
         w1(jm:) = 0.0_dp
         do k = 1, m
@@ -435,11 +448,58 @@ contains
                 acc = acc + tb%te(j:j + CHUNK - 1, k) * w1(j:j + CHUNK - 1)
                 acb = acb + tb%te(j:j + CHUNK - 1, k) * w0(j:j + CHUNK - 1)
             end do
-            u(k) = (tb%a(k) * fixed_sum(acc) + tb%q(k) * fixed_sum(acb)) &
-                + tb%epow(k, jm) * plateau_u(lo)
+            u(k) = tb%a(k) * fixed_sum(acc) + tb%q(k) * fixed_sum(acb)
+        end do
+        eb(1:m) = tb%epow(:, NTAB)
+        geo(1:m) = merge(tb%em1pow(:, NTAB) / tb%em1, real(NTAB, dp), tb%em1 < 0.0_dp)
+        do jb = NTAB, n - 1, NTAB
+            jm = min(NTAB, n - jb)
+            if (jm < NTAB) geo(1:m) = merge(tb%em1pow(:, jm) / tb%em1, real(jm, dp), &
+                                            tb%em1 < 0.0_dp)
+            ! sites bl..bh: sum of w0 = sum of max(d - z, plateau)
+            bh = n - jb
+            bl = bh - jm + 1
+            s0 = block_sum(bl, bh)
+            ! w1 over the block: w0 shifted by one site (w(0) = w(n))
+            prev = bl - 1
+            if (prev == 0) prev = n
+            s1 = (s0 - max(d - pr%zs(bh), plateau)) + max(d - pr%zs(prev), plateau)
+            u = u + eb(1:m) * (geo(1:m) / jm) * (tb%a * s1 + tb%q * s0)
+            eb(1:m) = eb(1:m) * tb%epow(:, NTAB)
+        end do
+        ! 1 - e_k**n; an arm whose rate rounds to 0 keeps the mean U
+        do k = 1, m
+            den = -expm1(-real(n, dp) * tb%rate(k))
+            if (den > 0.0_dp) then
+                u(k) = u(k) / den
+            else
+                u(k) = plateau_u(lo)
+            end if
         end do
 
     contains
+
+        !> sum of max(d - z, plateau) over the block of sites lo..hi
+        !> (pr%bsort: its heights in increasing order, bcum their sums).
+        pure real(dp) function block_sum(lo, hi) result(total)
+            integer, intent(in) :: lo, hi
+            integer :: a, b, c
+
+            ! c = the heights below d - plateau (d - z > plateau)
+            a = lo
+            b = hi + 1
+            do while (a < b)
+                c = (a + b) / 2
+                if (pr%bsort(c) < d - plateau) then
+                    a = c + 1
+                else
+                    b = c
+                end if
+            end do
+            c = a - lo
+            total = plateau * (hi - lo + 1 - c)
+            if (c > 0) total = total + (c * d - pr%bcum(a - 1))
+        end function block_sum
 
         pure real(dp) function plateau_u(kk)
             integer, intent(in) :: kk
