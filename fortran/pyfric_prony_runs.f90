@@ -300,6 +300,20 @@ contains
         end if
     end subroutine powers
 
+    !> e_k**len alone (powers without e_k**len - 1, whose expm1 costs
+    !> as much again past the tables).
+    pure subroutine epowers(tb, len, e)
+        type(speed_tables), intent(in) :: tb
+        integer, intent(in) :: len
+        real(dp), intent(out) :: e(tb%m)
+
+        if (len <= NTAB) then
+            e = tb%epow(:, len)
+        else
+            e = exp(-real(len, dp) * tb%rate)
+        end if
+    end subroutine epowers
+
     !> The tables of one speed v > 0 (v = 0: the elastic limit, every arm
     !> and the dashpot relaxed within the step) on the profile zs (n sites
     !> in visiting order).  Arms in decreasing rate (equivalently,
@@ -513,10 +527,15 @@ contains
         end do
         tb%bsmin(n + 1:) = huge(1.0_dp)
         tb%asmin(n + 1:) = huge(1.0_dp)
+        ! (a forward loop reads i + w before it is written: the array
+        ! assignment's meaning, without the temporary gfortran makes for
+        ! an array assigned from an overlapping section of itself)
         w = 1
         do while (w < CHUNK)
-            tb%bsmin(1:n + CHUNK - w) = min(tb%bsmin(1:n + CHUNK - w), tb%bsmin(1 + w:n + CHUNK))
-            tb%asmin(1:n + CHUNK - w) = min(tb%asmin(1:n + CHUNK - w), tb%asmin(1 + w:n + CHUNK))
+            do i = 1, n + CHUNK - w
+                tb%bsmin(i) = min(tb%bsmin(i), tb%bsmin(i + w))
+                tb%asmin(i) = min(tb%asmin(i), tb%asmin(i + w))
+            end do
             w = 2 * w
         end do
         call prefix_sums(n, tb%fz(1:n), tb%pf)
@@ -840,14 +859,14 @@ contains
         subroutine sum_range(a, c, jb, je)
             integer, intent(in) :: a, jb, je
             real(dp), intent(in) :: c(MAX_ARMS)
-            real(dp) :: eb(MAX_ARMS), el(MAX_ARMS), eml(MAX_ARMS), dum(MAX_ARMS)
+            real(dp) :: eb(MAX_ARMS), el(MAX_ARMS), eml(MAX_ARMS)
             real(dp) :: geo(MAX_ARMS), rq(MAX_ARMS), cg(MAX_ARMS), r1(MAX_STATE), r2(MAX_STATE)
             integer :: i1, i2, ln
 
             i1 = a + jb
             i2 = a + je
             ln = je - jb + 1
-            call powers(tb, jb, eb(1:m), dum(1:m))
+            call epowers(tb, jb, eb(1:m))
             call powers(tb, ln, el(1:m), eml(1:m))
             geo(1:m) = eb(1:m) * merge(eml(1:m) / tb%em1, real(ln, dp), tb%em1 < 0.0_dp)
             call r_at(tb, pr, i1, r1)
@@ -998,7 +1017,7 @@ contains
         real(dp), intent(out) :: y(0:tb%ms - 1, tb%m + 1)
         real(dp), intent(inout) :: t(0:tb%ms - 1, tb%m + 1)     ! workspace
         real(dp) :: ep(0:MAX_STATE - 1), ep1a(0:MAX_STATE - 1), em(0:MAX_ARMS), ep1(MAX_ARMS)
-        real(dp) :: dum(MAX_ARMS), tw
+        real(dp) :: tw
         integer :: ir, len, m, i, j, c, k, nkeep, ms, np, ip, list(40)
 
         m = tb%m
@@ -1017,7 +1036,7 @@ contains
             len = runs(ir)
             if (len > 0) then
                 call powers(tb, len, ep(1:m), em(1:m))
-                call powers(tb, len - 1, ep1(1:m), dum(1:m))
+                call epowers(tb, len - 1, ep1(1:m))
                 ! The run's factors per arm row (0 in the w row and padding).
                 ep(0) = 0.0_dp
                 ep1a(0) = 0.0_dp
@@ -1119,11 +1138,11 @@ contains
                     if (i > t + 1) exit
                     if (ckind(ic) == CRIT_TEST) then
                         j = i - 1 - s
-                        call powers(tb, j, ej(1:m), dum(1:m))
+                        call epowers(tb, j, ej(1:m))
                         change = arm_sum(m, tb%w1 * ej(1:m), dv(1:m))
                     else
                         j = i - s
-                        call powers(tb, j, ej(1:m), dum(1:m))
+                        call epowers(tb, j, ej(1:m))
                         change = -arm_sum(m, tb%gk * ej(1:m), dv(1:m))
                         if (j == 0) change = change - tb%eta_dt * dx(0)
                     end if
@@ -1141,7 +1160,7 @@ contains
                 do while (icl <= nclip)
                     if (clip(icl) > t) exit
                     jj = clip(icl) - s
-                    call powers(tb, jj, ej(1:m), dum(1:m))
+                    call epowers(tb, jj, ej(1:m))
                     sk(1:m) = sk(1:m) - ej(1:m)
                     qk(1:m) = qk(1:m) - ej(1:m) * pr%ss(clip(icl))
                     if (jj == 0) then
@@ -1152,7 +1171,7 @@ contains
                 end do
                 dtot(1) = dtot(1) - (eta_s * dx(0) + arm_sum(m, tb%gk * sk(1:m), dv(1:m)))
                 dtot(2) = dtot(2) - (eta_q * dx(0) + arm_sum(m, tb%gk * qk(1:m), dv(1:m)))
-                call powers(tb, len - 1, ej(1:m), dum(1:m))
+                call epowers(tb, len - 1, ej(1:m))
                 dx(0) = 0.0_dp
                 dx(1:m) = ej(1:m) * dv(1:m)
             else
