@@ -429,8 +429,7 @@ contains
         ! w0_j = w(n - j), w1_j = w(n - j - 1) (periodic), j = 0..n-1: the
         ! first NTAB sites as dot products (CHUNK at a time, fixed order),
         ! each later block of NTAB sites by its mean w (its weight e_k**j
-        ! summed in closed form; the block's sum of w from its sorted
-        ! heights, pr%bsort): O(m NTAB + (n / NTAB) (m + log NTAB)).
+        ! summed in closed form): O(m NTAB + n + m n / NTAB).
         m = tb%m
         jm = min(NTAB, n)
         do j = 0, jm - 1
@@ -479,26 +478,21 @@ contains
 
     contains
 
-        !> sum of max(d - z, plateau) over the block of sites lo..hi
-        !> (pr%bsort: its heights in increasing order, bcum their sums).
+        !> sum of max(d - z, plateau) over the sites lo..hi (CHUNK-wide
+        !> partial sums, fixed order; zs is padded past n).
         pure real(dp) function block_sum(lo, hi) result(total)
             integer, intent(in) :: lo, hi
-            integer :: a, b, c
+            real(dp) :: part(CHUNK)
+            integer :: i, jj
 
-            ! c = the heights below d - plateau (d - z > plateau)
-            a = lo
-            b = hi + 1
-            do while (a < b)
-                c = (a + b) / 2
-                if (pr%bsort(c) < d - plateau) then
-                    a = c + 1
-                else
-                    b = c
-                end if
+            part = 0.0_dp
+            do i = lo, hi, CHUNK
+                do jj = 1, CHUNK
+                    part(jj) = part(jj) + merge(max(d - pr%zs(i + jj - 1), plateau), 0.0_dp, &
+                                                i + jj - 1 <= hi)
+                end do
             end do
-            c = a - lo
-            total = plateau * (hi - lo + 1 - c)
-            if (c > 0) total = total + (c * d - pr%bcum(a - 1))
+            total = fixed_sum(part)
         end function block_sum
 
         pure real(dp) function plateau_u(kk)

@@ -113,11 +113,6 @@ module pyfric_prony_runs
         real(dp), allocatable :: zmin(:)            ! least zs over zs(i:i+CHUNK-1) (n + CHUNK)
         real(dp), allocatable :: s2c(:)             ! prefix sums of ss**2 (0:n)
         real(dp), allocatable :: zsort(:), csort(:) ! heights in increasing order (n), prefix sums (0:n)
-        ! the heights of each block of NTAB sites counted back from the
-        ! last (sites n - b NTAB - NTAB + 1 .. n - b NTAB, the first block
-        ! of the profile shorter), each block in increasing order, and
-        ! their prefix sums within the block (n) (pyfric_prony.f90, guess_arms)
-        real(dp), allocatable :: bsort(:), bcum(:)
         ! compensated prefix sums (prefix_sums) of zs, zs*ss, ss and
         ! (zs_i-1 - zs_i)*ss, (2, 0:n)
         real(dp), allocatable :: pz(:, :), pzs(:, :), pss(:, :), pdzs(:, :)
@@ -1245,11 +1240,11 @@ contains
         logical, intent(in) :: periodic
         type(profile_tables), intent(out) :: pr
         real(dp) :: slope(n)
-        integer :: i, w, lo, hi
+        integer :: i, w
 
         pr%n = n
         allocate(pr%order(n), pr%zs(n + CHUNK), pr%ss(n + CHUNK), pr%zmin(n + CHUNK))
-        allocate(pr%s2c(0:n), pr%zsort(n), pr%csort(0:n), pr%bsort(n), pr%bcum(n))
+        allocate(pr%s2c(0:n), pr%zsort(n), pr%csort(0:n))
         allocate(pr%pz(2, 0:n), pr%pzs(2, 0:n), pr%pss(2, 0:n), pr%pdzs(2, 0:n))
         call visiting_order(n, z0, dx, periodic, pr%order, slope)
         pr%zs(1:n) = z0(pr%order)
@@ -1258,25 +1253,19 @@ contains
         pr%ss(n + 1:) = 0.0_dp
         ! zmin(i) = min(zs(i:i+CHUNK-1)) by doubling windows (past the end
         ! the padding zs(n) counts).
+        ! (a forward loop, as for the chunk bounds in build_tables)
         pr%zmin = pr%zs
         w = 1
         do while (w < CHUNK)
-            pr%zmin(1:n + CHUNK - w) = min(pr%zmin(1:n + CHUNK - w), pr%zmin(1 + w:n + CHUNK))
+            do i = 1, n + CHUNK - w
+                pr%zmin(i) = min(pr%zmin(i), pr%zmin(i + w))
+            end do
             w = 2 * w
         end do
         pr%s2c(0) = 0.0_dp
         pr%csort(0) = 0.0_dp
         pr%zsort = z0
         call heap_sort(n, pr%zsort)
-        pr%bsort = pr%zs(1:n)
-        do hi = n, 1, -NTAB
-            lo = max(hi - NTAB + 1, 1)
-            call heap_sort(hi - lo + 1, pr%bsort(lo:hi))
-            pr%bcum(lo) = pr%bsort(lo)
-            do i = lo + 1, hi
-                pr%bcum(i) = pr%bcum(i - 1) + pr%bsort(i)
-            end do
-        end do
         do i = 1, n
             pr%s2c(i) = pr%s2c(i - 1) + pr%ss(i) * pr%ss(i)
             pr%csort(i) = pr%csort(i - 1) + pr%zsort(i)
