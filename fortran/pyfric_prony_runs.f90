@@ -1265,7 +1265,7 @@ contains
         pr%s2c(0) = 0.0_dp
         pr%csort(0) = 0.0_dp
         pr%zsort = z0
-        call heap_sort(n, pr%zsort)
+        call sort_increasing(n, pr%zsort)
         do i = 1, n
             pr%s2c(i) = pr%s2c(i - 1) + pr%ss(i) * pr%ss(i)
             pr%csort(i) = pr%csort(i - 1) + pr%zsort(i)
@@ -1311,46 +1311,58 @@ contains
         total = (p(1, j) - p(1, i)) + (p(2, j) - p(2, i))
     end function range_sum
 
-    !> a sorted in increasing order (heapsort).
-    pure subroutine heap_sort(n, a)
+    !> a sorted in increasing order: insertion sort of runs of 16, then
+    !> bottom-up merges through a scratch copy (a heapsort's unpredictable
+    !> branches cost several times more: it was most of a one-speed call).
+    pure subroutine sort_increasing(n, a)
         integer, intent(in) :: n
         real(dp), intent(inout) :: a(n)
+        integer, parameter :: RUN = 16
+        real(dp), allocatable :: b(:)
         real(dp) :: t
-        integer :: i, last
+        integer :: lo, hi, mid, i, j, k, width
 
-        do i = n / 2, 1, -1
-            call sift_down(n, a, i, n)
+        do lo = 1, n, RUN
+            hi = min(lo + RUN - 1, n)
+            do i = lo + 1, hi
+                t = a(i)
+                j = i - 1
+                do while (j >= lo)
+                    if (.not. a(j) > t) exit
+                    a(j + 1) = a(j)
+                    j = j - 1
+                end do
+                a(j + 1) = t
+            end do
         end do
-        do last = n, 2, -1
-            t = a(1)
-            a(1) = a(last)
-            a(last) = t
-            call sift_down(n, a, 1, last - 1)
+        allocate(b(n))
+        width = RUN
+        do while (width < n)
+            do lo = 1, n, 2 * width
+                mid = min(lo + width - 1, n)
+                hi = min(lo + 2 * width - 1, n)
+                i = lo
+                j = mid + 1
+                do k = lo, hi
+                    if (j > hi) then
+                        b(k) = a(i)
+                        i = i + 1
+                    else if (i > mid) then
+                        b(k) = a(j)
+                        j = j + 1
+                    else if (a(j) < a(i)) then
+                        b(k) = a(j)
+                        j = j + 1
+                    else
+                        b(k) = a(i)
+                        i = i + 1
+                    end if
+                end do
+            end do
+            a = b
+            width = 2 * width
         end do
-    end subroutine heap_sort
-
-
-    !> Restore the max-heap a(first:last) below its root first.
-    pure subroutine sift_down(n, a, first, last)
-        integer, intent(in) :: n, first, last
-        real(dp), intent(inout) :: a(n)
-        integer :: root, child
-        real(dp) :: t
-
-        root = first
-        do
-            child = 2 * root
-            if (child > last) exit
-            if (child < last) then
-                if (a(child + 1) > a(child)) child = child + 1
-            end if
-            if (.not. a(child) > a(root)) exit
-            t = a(root)
-            a(root) = a(child)
-            a(child) = t
-            root = child
-        end do
-    end subroutine sift_down
+    end subroutine sort_increasing
 
 
     !> The sum of a CHUNK-wide accumulator in a fixed order.
