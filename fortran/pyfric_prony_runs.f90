@@ -80,8 +80,11 @@ module pyfric_prony_runs
     ! its totals; a pass with more gives up that shortcut (they are rare:
     ! measured 123 of 617284 contact sites on the benchmark grid).
     integer, parameter :: MAX_CLIP = 64
-    ! Sites between checkpoints of the arms' profile recursions.
-    integer, parameter :: ZSTEP = 16
+    ! Sites between checkpoints of the arms' profile recursions (z_at and
+    ! r_at step up to ZSTEP - 1 sites from one, at both ends of every
+    ! contact run and of every closed-form range; 8 measured 3% faster
+    ! than 16 on the benchmark grid, 4 no better).
+    integer, parameter :: ZSTEP = 8
     ! Free runs shorter than this are one tabulated piece E**len - I; a
     ! longer one adds the binary powers of its multiple of SHORT.
     integer, parameter :: SHORT = 32
