@@ -80,8 +80,11 @@ module pyfric_prony_runs
     ! its totals; a pass with more gives up that shortcut (they are rare:
     ! measured 123 of 617284 contact sites on the benchmark grid).
     integer, parameter :: MAX_CLIP = 64
-    ! Sites between checkpoints of the arms' profile recursions.
-    integer, parameter :: ZSTEP = 16
+    ! Sites between checkpoints of the arms' profile recursions (z_at and
+    ! r_at step up to ZSTEP - 1 sites from one, at both ends of every
+    ! contact run and of every closed-form range; 8 measured 3% faster
+    ! than 16 on the benchmark grid, 4 no better).
+    integer, parameter :: ZSTEP = 8
     ! Free runs shorter than this are one tabulated piece E**len - I; a
     ! longer one adds the binary powers of its multiple of SHORT.
     integer, parameter :: SHORT = 32
@@ -294,6 +297,20 @@ contains
             em = expm1(-real(len, dp) * tb%rate)
         end if
     end subroutine powers
+
+    !> e_k**len alone (powers without e_k**len - 1, whose expm1 costs
+    !> as much again past the tables).
+    pure subroutine epowers(tb, len, e)
+        type(speed_tables), intent(in) :: tb
+        integer, intent(in) :: len
+        real(dp), intent(out) :: e(tb%m)
+
+        if (len <= NTAB) then
+            e = tb%epow(:, len)
+        else
+            e = exp(-real(len, dp) * tb%rate)
+        end if
+    end subroutine epowers
 
     !> The tables of one speed v > 0 (v = 0: the elastic limit, every arm
     !> and the dashpot relaxed within the step) on the profile zs (n sites
@@ -508,10 +525,15 @@ contains
         end do
         tb%bsmin(n + 1:) = huge(1.0_dp)
         tb%asmin(n + 1:) = huge(1.0_dp)
+        ! (a forward loop reads i + w before it is written: the array
+        ! assignment's meaning, without the temporary gfortran makes for
+        ! an array assigned from an overlapping section of itself)
         w = 1
         do while (w < CHUNK)
-            tb%bsmin(1:n + CHUNK - w) = min(tb%bsmin(1:n + CHUNK - w), tb%bsmin(1 + w:n + CHUNK))
-            tb%asmin(1:n + CHUNK - w) = min(tb%asmin(1:n + CHUNK - w), tb%asmin(1 + w:n + CHUNK))
+            do i = 1, n + CHUNK - w
+                tb%bsmin(i) = min(tb%bsmin(i), tb%bsmin(i + w))
+                tb%asmin(i) = min(tb%asmin(i), tb%asmin(i + w))
+            end do
             w = 2 * w
         end do
         call prefix_sums(n, tb%fz(1:n), tb%pf)
@@ -835,14 +857,14 @@ contains
         subroutine sum_range(a, c, jb, je)
             integer, intent(in) :: a, jb, je
             real(dp), intent(in) :: c(MAX_ARMS)
-            real(dp) :: eb(MAX_ARMS), el(MAX_ARMS), eml(MAX_ARMS), dum(MAX_ARMS)
+            real(dp) :: eb(MAX_ARMS), el(MAX_ARMS), eml(MAX_ARMS)
             real(dp) :: geo(MAX_ARMS), rq(MAX_ARMS), cg(MAX_ARMS), r1(MAX_STATE), r2(MAX_STATE)
             integer :: i1, i2, ln
 
             i1 = a + jb
             i2 = a + je
             ln = je - jb + 1
-            call powers(tb, jb, eb(1:m), dum(1:m))
+            call epowers(tb, jb, eb(1:m))
             call powers(tb, ln, el(1:m), eml(1:m))
             geo(1:m) = eb(1:m) * merge(eml(1:m) / tb%em1, real(ln, dp), tb%em1 < 0.0_dp)
             call r_at(tb, pr, i1, r1)
@@ -993,7 +1015,7 @@ contains
         real(dp), intent(out) :: y(0:tb%ms - 1, tb%m + 1)
         real(dp), intent(inout) :: t(0:tb%ms - 1, tb%m + 1)     ! workspace
         real(dp) :: ep(0:MAX_STATE - 1), ep1a(0:MAX_STATE - 1), em(0:MAX_ARMS), ep1(MAX_ARMS)
-        real(dp) :: dum(MAX_ARMS), tw
+        real(dp) :: tw
         integer :: ir, len, m, i, j, c, k, nkeep, ms, np, ip, list(40)
 
         m = tb%m
@@ -1012,7 +1034,7 @@ contains
             len = runs(ir)
             if (len > 0) then
                 call powers(tb, len, ep(1:m), em(1:m))
-                call powers(tb, len - 1, ep1(1:m), dum(1:m))
+                call epowers(tb, len - 1, ep1(1:m))
                 ! The run's factors per arm row (0 in the w row and padding).
                 ep(0) = 0.0_dp
                 ep1a(0) = 0.0_dp
@@ -1114,11 +1136,11 @@ contains
                     if (i > t + 1) exit
                     if (ckind(ic) == CRIT_TEST) then
                         j = i - 1 - s
-                        call powers(tb, j, ej(1:m), dum(1:m))
+                        call epowers(tb, j, ej(1:m))
                         change = arm_sum(m, tb%w1 * ej(1:m), dv(1:m))
                     else
                         j = i - s
-                        call powers(tb, j, ej(1:m), dum(1:m))
+                        call epowers(tb, j, ej(1:m))
                         change = -arm_sum(m, tb%gk * ej(1:m), dv(1:m))
                         if (j == 0) change = change - tb%eta_dt * dx(0)
                     end if
@@ -1136,7 +1158,7 @@ contains
                 do while (icl <= nclip)
                     if (clip(icl) > t) exit
                     jj = clip(icl) - s
-                    call powers(tb, jj, ej(1:m), dum(1:m))
+                    call epowers(tb, jj, ej(1:m))
                     sk(1:m) = sk(1:m) - ej(1:m)
                     qk(1:m) = qk(1:m) - ej(1:m) * pr%ss(clip(icl))
                     if (jj == 0) then
@@ -1147,7 +1169,7 @@ contains
                 end do
                 dtot(1) = dtot(1) - (eta_s * dx(0) + arm_sum(m, tb%gk * sk(1:m), dv(1:m)))
                 dtot(2) = dtot(2) - (eta_q * dx(0) + arm_sum(m, tb%gk * qk(1:m), dv(1:m)))
-                call powers(tb, len - 1, ej(1:m), dum(1:m))
+                call epowers(tb, len - 1, ej(1:m))
                 dx(0) = 0.0_dp
                 dx(1:m) = ej(1:m) * dv(1:m)
             else
@@ -1234,16 +1256,19 @@ contains
         pr%ss(n + 1:) = 0.0_dp
         ! zmin(i) = min(zs(i:i+CHUNK-1)) by doubling windows (past the end
         ! the padding zs(n) counts).
+        ! (a forward loop, as for the chunk bounds in build_tables)
         pr%zmin = pr%zs
         w = 1
         do while (w < CHUNK)
-            pr%zmin(1:n + CHUNK - w) = min(pr%zmin(1:n + CHUNK - w), pr%zmin(1 + w:n + CHUNK))
+            do i = 1, n + CHUNK - w
+                pr%zmin(i) = min(pr%zmin(i), pr%zmin(i + w))
+            end do
             w = 2 * w
         end do
         pr%s2c(0) = 0.0_dp
         pr%csort(0) = 0.0_dp
         pr%zsort = z0
-        call heap_sort(n, pr%zsort)
+        call sort_increasing(n, pr%zsort)
         do i = 1, n
             pr%s2c(i) = pr%s2c(i - 1) + pr%ss(i) * pr%ss(i)
             pr%csort(i) = pr%csort(i - 1) + pr%zsort(i)
@@ -1289,46 +1314,58 @@ contains
         total = (p(1, j) - p(1, i)) + (p(2, j) - p(2, i))
     end function range_sum
 
-    !> a sorted in increasing order (heapsort).
-    pure subroutine heap_sort(n, a)
+    !> a sorted in increasing order: insertion sort of runs of 16, then
+    !> bottom-up merges through a scratch copy (a heapsort's unpredictable
+    !> branches cost several times more: it was most of a one-speed call).
+    pure subroutine sort_increasing(n, a)
         integer, intent(in) :: n
         real(dp), intent(inout) :: a(n)
+        integer, parameter :: RUN = 16
+        real(dp), allocatable :: b(:)
         real(dp) :: t
-        integer :: i, last
+        integer :: lo, hi, mid, i, j, k, width
 
-        do i = n / 2, 1, -1
-            call sift_down(n, a, i, n)
+        do lo = 1, n, RUN
+            hi = min(lo + RUN - 1, n)
+            do i = lo + 1, hi
+                t = a(i)
+                j = i - 1
+                do while (j >= lo)
+                    if (.not. a(j) > t) exit
+                    a(j + 1) = a(j)
+                    j = j - 1
+                end do
+                a(j + 1) = t
+            end do
         end do
-        do last = n, 2, -1
-            t = a(1)
-            a(1) = a(last)
-            a(last) = t
-            call sift_down(n, a, 1, last - 1)
+        allocate(b(n))
+        width = RUN
+        do while (width < n)
+            do lo = 1, n, 2 * width
+                mid = min(lo + width - 1, n)
+                hi = min(lo + 2 * width - 1, n)
+                i = lo
+                j = mid + 1
+                do k = lo, hi
+                    if (j > hi) then
+                        b(k) = a(i)
+                        i = i + 1
+                    else if (i > mid) then
+                        b(k) = a(j)
+                        j = j + 1
+                    else if (a(j) < a(i)) then
+                        b(k) = a(j)
+                        j = j + 1
+                    else
+                        b(k) = a(i)
+                        i = i + 1
+                    end if
+                end do
+            end do
+            a = b
+            width = 2 * width
         end do
-    end subroutine heap_sort
-
-
-    !> Restore the max-heap a(first:last) below its root first.
-    pure subroutine sift_down(n, a, first, last)
-        integer, intent(in) :: n, first, last
-        real(dp), intent(inout) :: a(n)
-        integer :: root, child
-        real(dp) :: t
-
-        root = first
-        do
-            child = 2 * root
-            if (child > last) exit
-            if (child < last) then
-                if (a(child + 1) > a(child)) child = child + 1
-            end if
-            if (.not. a(child) > a(root)) exit
-            t = a(root)
-            a(root) = a(child)
-            a(child) = t
-            root = child
-        end do
-    end subroutine sift_down
+    end subroutine sort_increasing
 
 
     !> The sum of a CHUNK-wide accumulator in a fixed order.
