@@ -48,6 +48,8 @@ def main():
         for path in NOTEBOOKS.glob("*.ipynb"):
             shutil.copy2(path, folder)
         shutil.copy2(NOTEBOOKS / "README.md", folder)
+        # notebooks that read measured data find it at ../tests/data, as in a clone
+        (Path(tmp) / "tests").symlink_to(NOTEBOOKS.parent / "tests", target_is_directory=True)
         _reproduce(folder, "--figures", "fig05")  # warm-up
         serial, serial_each, _ = _reproduce(folder, "--jobs", "1")
         default, default_each, text = _reproduce(folder)
