@@ -122,7 +122,7 @@ module pyfric_prony
     use, intrinsic :: ieee_arithmetic, only: ieee_support_underflow_control, &
                                              ieee_set_underflow_mode
     use pyfric_kinds, only: dp
-    use pyfric_prony_free, only: free_increment, increasing_order, expm1
+    use pyfric_prony_free, only: free_increment, increasing_order
     use pyfric_prony_runs, only: NTAB, CHUNK, MAX_ARMS, MAX_CLIP, MAX_CRIT, speed_tables, &
                                  profile_tables, build_profile, build_tables, lane_pass, &
                                  arm_sum, fixed_sum, pass_derivatives, step_check
@@ -468,7 +468,7 @@ contains
         end do
         ! 1 - e_k**n; an arm whose rate rounds to 0 keeps the mean U
         do k = 1, m
-            den = -expm1(-real(n, dp) * tb%rate(k))
+            den = tb%cyc(k)
             if (den > 0.0_dp) then
                 u(k) = u(k) / den
             else

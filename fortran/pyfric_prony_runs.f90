@@ -139,6 +139,7 @@ module pyfric_prony_runs
         real(dp), allocatable :: gk(:)        ! G_k (m)
         real(dp), allocatable :: rate(:)      ! dt/tau_k (m)
         real(dp), allocatable :: em1(:), q(:), a(:), p(:)   ! contact factors (m)
+        real(dp), allocatable :: cyc(:)       ! 1 - e_k**n, the first guess's periodic sums (m)
         real(dp), allocatable :: w1(:)        ! arms' part of the w row of E (m)
         real(dp), allocatable :: epow(:, :)   ! e_k**j, (m, 0:NTAB + CHUNK)
         real(dp), allocatable :: em1pow(:, :) ! e_k**j - 1, (m, 0:NTAB)
@@ -349,6 +350,7 @@ contains
         end if
         if (.not. allocated(tb%zk)) then
             allocate(tb%gk(m), tb%rate(m), tb%em1(m), tb%q(m), tb%a(m), tb%p(m), tb%w1(m))
+            allocate(tb%cyc(m))
             allocate(tb%epow(m, 0:NTAB + CHUNK), tb%em1pow(m, 0:NTAB), tb%te(0:NTAB + CHUNK, m))
             allocate(tb%kfirst(0:NTAB), tb%xp(0:m, 0:m, 0:tb%nb - 1), tb%wt(NTAB + CHUNK, 0:m))
             allocate(tb%xq(0:tb%ms - 1, 0:m, tb%nq), tb%wtmin(NBLOCK, 0:m))
@@ -381,6 +383,9 @@ contains
                 tb%xp(k, k, 0) = -1.0_dp
             end do
         end if
+        ! (per speed, not per case: a scalar expm1 per arm and case was 1%
+        ! of the benchmark grid)
+        tb%cyc = -expm1(-real(n, dp) * tb%rate)
         ! a = 1 - e - q >= 0 with e - 1 = em1 kept accurate.
         tb%a = max(-tb%em1 - tb%q, 0.0_dp)
         ! e**j and e**j - 1 by recurrence: e**j - 1 = (e**(j-1) - 1) +
@@ -544,7 +549,7 @@ contains
     pure subroutine release_tables(tb)
         type(speed_tables), intent(inout) :: tb
 
-        deallocate(tb%gk, tb%rate, tb%em1, tb%q, tb%a, tb%p, tb%w1, tb%epow, tb%em1pow, &
+        deallocate(tb%gk, tb%rate, tb%em1, tb%q, tb%a, tb%p, tb%w1, tb%cyc, tb%epow, tb%em1pow, &
                    tb%te, tb%kfirst, tb%xp, tb%xq, tb%wt, tb%wtmin, tb%zk, tb%cz, tb%rk, &
                    tb%cdec, tb%pdec, tb%fz, tb%wz, &
                    tb%bsmin, tb%asmin, tb%pf, tb%pfs)
@@ -1016,7 +1021,7 @@ contains
         real(dp), intent(inout) :: t(0:tb%ms - 1, tb%m + 1)     ! workspace
         real(dp) :: ep(0:MAX_STATE - 1), ep1a(0:MAX_STATE - 1), em(0:MAX_ARMS), ep1(MAX_ARMS)
         real(dp) :: tw
-        integer :: ir, len, m, i, j, c, k, nkeep, ms, np, ip, list(40)
+        integer :: ir, len, m, i, j, c, c0, k, nkeep, ms, np, ip, list(40)
 
         m = tb%m
         ms = tb%ms
@@ -1059,6 +1064,15 @@ contains
                     ns = nkeep
                 end if
             else
+                ! After a contact run of len0 sites, T's w row is 0 and the
+                ! rows of the arms with e_k**(len0 - 1) < NEGLIGIBLE are
+                ! below it (|T| <= 1: every step is a convex combination
+                ! or a nonnegative E with rows summing to at most 1): the
+                ! first piece leaves those rows out (c < c0).
+                c0 = 0
+                if (ir > 1) then
+                    if (runs(ir - 1) > 0) c0 = tb%kfirst(min(runs(ir - 1) - 1, NTAB))
+                end if
                 call free_pieces(-len, np, list)
                 do ip = 1, np
                     i = list(ip)
@@ -1068,7 +1082,8 @@ contains
                     do j = 1, ns
                         t(cols(j), j) = t(cols(j), j) + 1.0_dp
                     end do
-                    do c = 0, m
+                    if (ip > 1) c0 = 0
+                    do c = c0, m
                         do j = 1, ns
                             y(:, j) = y(:, j) + tb%xq(:, c, i) * t(c, j)
                         end do
