@@ -88,6 +88,11 @@ module pyfric_prony_runs
     ! Free runs shorter than this are one tabulated piece E**len - I; a
     ! longer one adds the binary powers of its multiple of SHORT.
     integer, parameter :: SHORT = 32
+    ! Contact chunks bounded together once a run's chunks pass their
+    ! bounds (lane_pass): one bound over GROUP CHUNK sites instead of
+    ! GROUP, itself never above any of theirs, so the group passes only
+    ! where each of its chunks would.
+    integer, parameter :: GROUP = 4
     ! Chunks of the free search within one table (j = 2, 2 + CHUNK, ...).
     integer, parameter :: NBLOCK = NTAB / CHUNK
     ! Sites of small margin a pass lists (kind CRIT_TEST: the contact
@@ -163,6 +168,7 @@ module pyfric_prony_runs
         real(dp), allocatable :: cdec(:), pdec(:)   ! e_k and p_k for the recursions, 0-padded to whole vectors
         real(dp), allocatable :: fz(:), wz(:) ! FZ, WZ (n + CHUNK, zero beyond n)
         real(dp), allocatable :: bsmin(:), asmin(:)   ! the contact chunks' bounds (n + CHUNK)
+        real(dp), allocatable :: bsgrp(:), asgrp(:)   ! the same over GROUP chunks (n + CHUNK)
         real(dp), allocatable :: pf(:, :), pfs(:, :)  ! prefix sums of FZ, FZ*slope (2, 0:n)
     end type speed_tables
 
@@ -251,12 +257,12 @@ contains
     end subroutine r_at
 
     !> Upper bounds of W(j) = sum_k cw_k e_k**j over j = j0 - 1 .. j0 +
-    !> CHUNK - 2 and of F(j) = sum_k cg_k e_k**j over j = j0 .. j0 + CHUNK -
-    !> 1: each term is monotone in j, so at most the larger of its values
-    !> at the ends (sums in a fixed order).
-    pure subroutine chunk_bounds(tb, j0, cw, cg, ubw, ubf)
+    !> width - 2 and of F(j) = sum_k cg_k e_k**j over j = j0 .. j0 + width -
+    !> 1 (width: CHUNK, or GROUP chunks): each term is monotone in j, so at
+    !> most the larger of its values at the ends (sums in a fixed order).
+    pure subroutine chunk_bounds(tb, j0, width, cw, cg, ubw, ubf)
         type(speed_tables), intent(in) :: tb
-        integer, intent(in) :: j0
+        integer, intent(in) :: j0, width
         real(dp), intent(in) :: cw(:), cg(:)
         real(dp), intent(out) :: ubw, ubf
         real(dp) :: aw(8), af(8)
@@ -268,16 +274,16 @@ contains
         k0 = 1
         do while (k0 + 7 <= m)
             aw = aw + max(cw(k0:k0 + 7) * tb%epow(k0:k0 + 7, j0 - 1), &
-                          cw(k0:k0 + 7) * tb%epow(k0:k0 + 7, j0 + CHUNK - 2))
+                          cw(k0:k0 + 7) * tb%epow(k0:k0 + 7, j0 + width - 2))
             af = af + max(cg(k0:k0 + 7) * tb%epow(k0:k0 + 7, j0), &
-                          cg(k0:k0 + 7) * tb%epow(k0:k0 + 7, j0 + CHUNK - 1))
+                          cg(k0:k0 + 7) * tb%epow(k0:k0 + 7, j0 + width - 1))
             k0 = k0 + 8
         end do
         do k = k0, m
             aw(k - k0 + 1) = aw(k - k0 + 1) + max(cw(k) * tb%epow(k, j0 - 1), &
-                                                  cw(k) * tb%epow(k, j0 + CHUNK - 2))
+                                                  cw(k) * tb%epow(k, j0 + width - 2))
             af(k - k0 + 1) = af(k - k0 + 1) + max(cg(k) * tb%epow(k, j0), &
-                                                  cg(k) * tb%epow(k, j0 + CHUNK - 1))
+                                                  cg(k) * tb%epow(k, j0 + width - 1))
         end do
         ubw = ((aw(1) + aw(5)) + (aw(3) + aw(7))) + ((aw(2) + aw(6)) + (aw(4) + aw(8)))
         ubf = ((af(1) + af(5)) + (af(3) + af(7))) + ((af(2) + af(6)) + (af(4) + af(8)))
@@ -358,6 +364,7 @@ contains
             allocate(tb%zk(k, 0:(n - 1) / ZSTEP), tb%cz(k, 0:(n - 1) / ZSTEP))
             allocate(tb%rk(k, 0:(n - 1) / ZSTEP + 1), tb%cdec(k), tb%pdec(k))
             allocate(tb%fz(n + CHUNK), tb%wz(n + CHUNK), tb%bsmin(n + CHUNK), tb%asmin(n + CHUNK))
+            allocate(tb%bsgrp(n + CHUNK), tb%asgrp(n + CHUNK))
             allocate(tb%pf(2, 0:n), tb%pfs(2, 0:n))
         end if
         tb%gk = gk
@@ -541,6 +548,14 @@ contains
             end do
             w = 2 * w
         end do
+        ! windows of GROUP chunks (read only where the group lies within
+        ! the profile)
+        tb%bsgrp = huge(1.0_dp)
+        tb%asgrp = huge(1.0_dp)
+        do i = 1, n - GROUP * CHUNK + 1
+            tb%bsgrp(i) = minval(tb%bsmin(i:i + (GROUP - 1) * CHUNK:CHUNK))
+            tb%asgrp(i) = minval(tb%asmin(i:i + (GROUP - 1) * CHUNK:CHUNK))
+        end do
         call prefix_sums(n, tb%fz(1:n), tb%pf)
         call prefix_sums(n, tb%fz(1:n) * pr%ss(1:n), tb%pfs)
     end subroutine build_tables
@@ -552,7 +567,7 @@ contains
         deallocate(tb%gk, tb%rate, tb%em1, tb%q, tb%a, tb%p, tb%w1, tb%cyc, tb%epow, tb%em1pow, &
                    tb%te, tb%kfirst, tb%xp, tb%xq, tb%wt, tb%wtmin, tb%zk, tb%cz, tb%rk, &
                    tb%cdec, tb%pdec, tb%fz, tb%wz, &
-                   tb%bsmin, tb%asmin, tb%pf, tb%pfs)
+                   tb%bsmin, tb%asmin, tb%bsgrp, tb%asgrp, tb%pf, tb%pfs)
     end subroutine release_tables
 
     !> The pieces of E**len: E**len - I = product of (I + xq(:, :, q)) - I
@@ -712,6 +727,7 @@ contains
             real(dp) :: wacc(CHUNK), facc(CHUNK), marg(CHUNK), fv(CHUNK)
             real(dp) :: g, gw, f, fval, gs, gt, gi, gp, lbm, lbf, ubw, ubf
             integer :: pos(CHUNK), a, j0, jt, nj, nt, jj, k, t, len, lim, j1
+            logical :: streak
 
             ! First step: w linear from the compression before s to g.
             g = d - pr%zs(s)
@@ -741,6 +757,9 @@ contains
             a = s
             jt = 0
             j1 = 0
+            streak = .false.
+            cw(1:m) = tb%w1 * c(1:m)
+            cg(1:m) = tb%gk * c(1:m)
             ! Sites a + j, j = jt + 1, ...: chunks while the contact lasts.
             do
                 j0 = jt + 1
@@ -749,18 +768,35 @@ contains
                     if (j1 > 0) call sum_range(a, c, j1, jt)
                 j1 = 0
                     c(1:m) = c(1:m) * tb%te(NTAB, :)
+                    cw(1:m) = tb%w1 * c(1:m)
+                    cg(1:m) = tb%gk * c(1:m)
                     a = a + NTAB
                     jt = jt - NTAB
                     j0 = j0 - NTAB
                 end if
                 nj = min(CHUNK, n - (a + j0) + 1, NTAB + 1 - j0)
-                cw(1:m) = tb%w1 * c(1:m)
-                cg(1:m) = tb%gk * c(1:m)
+                if (.not. record .and. streak .and. j0 + GROUP * CHUNK - 1 <= NTAB &
+                    .and. a + j0 + GROUP * CHUNK - 1 <= n) then
+                    ! The chunk before passed its bounds: try the next
+                    ! GROUP chunks at once (a bound below each of theirs).
+                    call chunk_bounds(tb, j0, GROUP * CHUNK, cw(1:m), cg(1:m), ubw, ubf)
+                    lbm = (1.0_dp - tb%c1) * d + tb%bsgrp(a + j0) - ubw
+                    lbf = tb%ginf * d + tb%asgrp(a + j0) - ubf
+                    if (lbm > tau .and. lbf > tauf) then
+                        if (j1 == 0) j1 = j0
+                        minmg(2) = min(minmg(2), lbm)
+                        minmf(2) = min(minmf(2), lbf)
+                        ncount = ncount + GROUP * CHUNK
+                        jt = j0 + GROUP * CHUNK - 1
+                        cycle
+                    end if
+                end if
+                streak = .false.
                 if (.not. record) then
                     ! Bounds over the chunk's sites: each arm's term of W and
                     ! F is monotone in j, so it lies between its values at
                     ! the chunk's ends; the rest is tabulated per window.
-                    call chunk_bounds(tb, j0, cw(1:m), cg(1:m), ubw, ubf)
+                    call chunk_bounds(tb, j0, CHUNK, cw(1:m), cg(1:m), ubw, ubf)
                     lbm = (1.0_dp - tb%c1) * d + tb%bsmin(a + j0) - ubw
                     lbf = tb%ginf * d + tb%asmin(a + j0) - ubf
                     if (lbm > tau .and. lbf > tauf) then
@@ -771,6 +807,7 @@ contains
                         minmf(2) = min(minmf(2), lbf)
                         ncount = ncount + nj
                         jt = j0 + nj - 1
+                        streak = .true.
                         cycle
                     end if
                 end if
