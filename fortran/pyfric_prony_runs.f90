@@ -549,13 +549,19 @@ contains
             w = 2 * w
         end do
         ! windows of GROUP chunks (read only where the group lies within
-        ! the profile)
-        tb%bsgrp = huge(1.0_dp)
-        tb%asgrp = huge(1.0_dp)
-        do i = 1, n - GROUP * CHUNK + 1
-            tb%bsgrp(i) = minval(tb%bsmin(i:i + (GROUP - 1) * CHUNK:CHUNK))
-            tb%asgrp(i) = minval(tb%asmin(i:i + (GROUP - 1) * CHUNK:CHUNK))
+        ! the profile), by doubling as above (GROUP a power of 2)
+        tb%bsgrp(1:n) = tb%bsmin(1:n)
+        tb%asgrp(1:n) = tb%asmin(1:n)
+        w = CHUNK
+        do while (w < GROUP * CHUNK)
+            do i = 1, n - 2 * w + 1
+                tb%bsgrp(i) = min(tb%bsgrp(i), tb%bsgrp(i + w))
+                tb%asgrp(i) = min(tb%asgrp(i), tb%asgrp(i + w))
+            end do
+            w = 2 * w
         end do
+        tb%bsgrp(max(n - GROUP * CHUNK + 2, 1):) = huge(1.0_dp)
+        tb%asgrp(max(n - GROUP * CHUNK + 2, 1):) = huge(1.0_dp)
         call prefix_sums(n, tb%fz(1:n), tb%pf)
         call prefix_sums(n, tb%fz(1:n) * pr%ss(1:n), tb%pfs)
     end subroutine build_tables
@@ -1120,8 +1126,10 @@ contains
                         t(cols(j), j) = t(cols(j), j) + 1.0_dp
                     end do
                     if (ip > 1) c0 = 0
-                    do c = c0, m
-                        do j = 1, ns
+                    ! (columns outer: a column's sum stays in registers;
+                    ! the same order over c)
+                    do j = 1, ns
+                        do c = c0, m
                             y(:, j) = y(:, j) + tb%xq(:, c, i) * t(c, j)
                         end do
                     end do
