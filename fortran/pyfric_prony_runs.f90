@@ -148,6 +148,7 @@ module pyfric_prony_runs
         real(dp), allocatable :: w1(:)        ! arms' part of the w row of E (m)
         real(dp), allocatable :: epow(:, :)   ! e_k**j, (m, 0:NTAB + CHUNK)
         real(dp), allocatable :: em1pow(:, :) ! e_k**j - 1, (m, 0:NTAB)
+        real(dp), allocatable :: ebig(:, :), embig(:, :) ! e_k**(NTAB h), minus 1, (m, 0:n/NTAB)
         real(dp), allocatable :: te(:, :)     ! e_k**j, (0:NTAB + CHUNK, m)
         integer, allocatable :: kfirst(:)     ! first arm with e_k**j >= NEGLIGIBLE, (0:NTAB)
         real(dp), allocatable :: xp(:, :, :)  ! E**(2**i) - I, (0:m, 0:m, 0:nb-1)
@@ -289,33 +290,41 @@ contains
         ubf = ((af(1) + af(5)) + (af(3) + af(7))) + ((af(2) + af(6)) + (af(4) + af(8)))
     end subroutine chunk_bounds
 
-    !> e_k**len and e_k**len - 1 of every arm, for any len >= 0 (the
-    !> tables up to NTAB), vectorised over the arms.
+    !> e_k**len and e_k**len - 1 of every arm, for any 0 <= len <= n (the
+    !> tables up to NTAB; past them len = NTAB h + l from the tables of
+    !> the multiples of NTAB, e**len - 1 = (e**(NTAB h) - 1) + (e**l - 1)
+    !> e**(NTAB h), terms of one sign: full relative accuracy for slow
+    !> arms), vectorised over the arms.  (exp and a scalar expm1 per arm
+    !> here were 3% of the benchmark grid: long contact runs.)
     pure subroutine powers(tb, len, e, em)
         type(speed_tables), intent(in) :: tb
         integer, intent(in) :: len
         real(dp), intent(out) :: e(tb%m), em(tb%m)
+        integer :: h, l
 
         if (len <= NTAB) then
             e = tb%epow(:, len)
             em = tb%em1pow(:, len)
         else
-            e = exp(-real(len, dp) * tb%rate)
-            em = expm1(-real(len, dp) * tb%rate)
+            h = len / NTAB
+            l = len - NTAB * h
+            e = tb%ebig(:, h) * tb%epow(:, l)
+            em = tb%embig(:, h) + tb%em1pow(:, l) * tb%ebig(:, h)
         end if
     end subroutine powers
 
-    !> e_k**len alone (powers without e_k**len - 1, whose expm1 costs
-    !> as much again past the tables).
+    !> e_k**len alone (powers without e_k**len - 1).
     pure subroutine epowers(tb, len, e)
         type(speed_tables), intent(in) :: tb
         integer, intent(in) :: len
         real(dp), intent(out) :: e(tb%m)
+        integer :: h
 
         if (len <= NTAB) then
             e = tb%epow(:, len)
         else
-            e = exp(-real(len, dp) * tb%rate)
+            h = len / NTAB
+            e = tb%ebig(:, h) * tb%epow(:, len - NTAB * h)
         end if
     end subroutine epowers
 
@@ -358,6 +367,7 @@ contains
             allocate(tb%gk(m), tb%rate(m), tb%em1(m), tb%q(m), tb%a(m), tb%p(m), tb%w1(m))
             allocate(tb%cyc(m))
             allocate(tb%epow(m, 0:NTAB + CHUNK), tb%em1pow(m, 0:NTAB), tb%te(0:NTAB + CHUNK, m))
+            allocate(tb%ebig(m, 0:n / NTAB), tb%embig(m, 0:n / NTAB))
             allocate(tb%kfirst(0:NTAB), tb%xp(0:m, 0:m, 0:tb%nb - 1), tb%wt(NTAB + CHUNK, 0:m))
             allocate(tb%xq(0:tb%ms - 1, 0:m, tb%nq), tb%wtmin(NBLOCK, 0:m))
             k = 8 * ((m + 7) / 8)
@@ -406,6 +416,12 @@ contains
         end do
         do j = NTAB + 1, NTAB + CHUNK
             tb%epow(:, j) = tb%epow(:, j - 1) * (1.0_dp + tb%em1)
+        end do
+        ! multiples of NTAB (powers), each from exp and expm1 (rounding
+        ! does not accumulate over the multiples)
+        do j = 0, n / NTAB
+            tb%ebig(:, j) = exp(-real(NTAB * j, dp) * tb%rate)
+            tb%embig(:, j) = expm1(-real(NTAB * j, dp) * tb%rate)
         end do
         tb%te = transpose(tb%epow)
         do j = 0, NTAB
@@ -570,7 +586,7 @@ contains
     pure subroutine release_tables(tb)
         type(speed_tables), intent(inout) :: tb
 
-        deallocate(tb%gk, tb%rate, tb%em1, tb%q, tb%a, tb%p, tb%w1, tb%cyc, tb%epow, tb%em1pow, &
+        deallocate(tb%gk, tb%rate, tb%em1, tb%q, tb%a, tb%p, tb%w1, tb%cyc, tb%epow, tb%em1pow, tb%ebig, tb%embig, &
                    tb%te, tb%kfirst, tb%xp, tb%xq, tb%wt, tb%wtmin, tb%zk, tb%cz, tb%rk, &
                    tb%cdec, tb%pdec, tb%fz, tb%wz, &
                    tb%bsmin, tb%asmin, tb%bsgrp, tb%asgrp, tb%pf, tb%pfs)
