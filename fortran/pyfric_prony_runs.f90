@@ -1080,7 +1080,7 @@ contains
         real(dp), intent(inout) :: t(0:tb%ms - 1, tb%m + 1)     ! workspace
         real(dp) :: ep(0:MAX_STATE - 1), ep1a(0:MAX_STATE - 1), em(0:MAX_ARMS), ep1(MAX_ARMS)
         real(dp) :: tw
-        integer :: ir, len, m, i, j, c, c0, k, nkeep, ms, np, ip, list(40)
+        integer :: ir, len, m, i, j, c, c0, k, nkeep, ms, np, ip, list(40), lenc
 
         m = tb%m
         ms = tb%ms
@@ -1094,6 +1094,7 @@ contains
         y = 0.0_dp
         ep(0:ms - 1) = 0.0_dp
         ep1a(0:ms - 1) = 0.0_dp
+        lenc = 0
         do ir = 1, nrun
             len = runs(ir)
             if (len > 0) then
@@ -1123,15 +1124,13 @@ contains
                     ns = nkeep
                 end if
             else
-                ! After a contact run of len0 sites, T's w row is 0 and the
-                ! rows of the arms with e_k**(len0 - 1) < NEGLIGIBLE are
+                ! After a contact run of lenc sites, T's w row is 0 and the
+                ! rows of the arms with e_k**(lenc - 1) < NEGLIGIBLE are
                 ! below it (|T| <= 1: every step is a convex combination
                 ! or a nonnegative E with rows summing to at most 1): the
                 ! first piece leaves those rows out (c < c0).
                 c0 = 0
-                if (ir > 1) then
-                    if (runs(ir - 1) > 0) c0 = tb%kfirst(min(runs(ir - 1) - 1, NTAB))
-                end if
+                if (lenc > 0) c0 = tb%kfirst(min(lenc - 1, NTAB))
                 call free_pieces(-len, np, list)
                 do ip = 1, np
                     i = list(ip)
@@ -1151,6 +1150,7 @@ contains
                     end do
                 end do
             end if
+            lenc = len      ! (> 0: the run before the next was a contact run)
         end do
     end subroutine pass_derivatives
 
