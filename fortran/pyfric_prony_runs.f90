@@ -45,6 +45,10 @@
 !> range, not the profile), the arms' as e**jb (e**L - 1)/(e - 1) and, with
 !> the slopes, e**jb (R_k,i1 - e**L R_k,i2+1), R_k,i = sum_{i'>=i}
 !> e_k**(i'-i) slope_i'.  (88% of the contact chunks on the benchmark grid.)
+!> Once a chunk passes, the next GROUP chunks are tried with one bound
+!> (the window minima over GROUP CHUNK sites, the arms' terms at the
+!> group's ends), never above any of theirs: the same chunks pass, with
+!> a quarter of the bound evaluations in long runs.
 !>
 !> Free runs are never stepped site by site: entering one in the state
 !> x_e, the free compression j steps later is the w row of E**j applied
