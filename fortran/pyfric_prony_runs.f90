@@ -45,6 +45,10 @@
 !> range, not the profile), the arms' as e**jb (e**L - 1)/(e - 1) and, with
 !> the slopes, e**jb (R_k,i1 - e**L R_k,i2+1), R_k,i = sum_{i'>=i}
 !> e_k**(i'-i) slope_i'.  (88% of the contact chunks on the benchmark grid.)
+!> Once a chunk passes, the next GROUP chunks are tried with one bound
+!> (the window minima over GROUP CHUNK sites, the arms' terms at the
+!> group's ends), never above any of theirs: the same chunks pass, with
+!> a quarter of the bound evaluations in long runs.
 !>
 !> Free runs are never stepped site by site: entering one in the state
 !> x_e, the free compression j steps later is the w row of E**j applied
@@ -88,6 +92,11 @@ module pyfric_prony_runs
     ! Free runs shorter than this are one tabulated piece E**len - I; a
     ! longer one adds the binary powers of its multiple of SHORT.
     integer, parameter :: SHORT = 32
+    ! Contact chunks bounded together once a run's chunks pass their
+    ! bounds (lane_pass): one bound over GROUP CHUNK sites instead of
+    ! GROUP, itself never above any of theirs, so the group passes only
+    ! where each of its chunks would.
+    integer, parameter :: GROUP = 4
     ! Chunks of the free search within one table (j = 2, 2 + CHUNK, ...).
     integer, parameter :: NBLOCK = NTAB / CHUNK
     ! Sites of small margin a pass lists (kind CRIT_TEST: the contact
@@ -139,9 +148,11 @@ module pyfric_prony_runs
         real(dp), allocatable :: gk(:)        ! G_k (m)
         real(dp), allocatable :: rate(:)      ! dt/tau_k (m)
         real(dp), allocatable :: em1(:), q(:), a(:), p(:)   ! contact factors (m)
+        real(dp), allocatable :: cyc(:)       ! 1 - e_k**n, the first guess's periodic sums (m)
         real(dp), allocatable :: w1(:)        ! arms' part of the w row of E (m)
         real(dp), allocatable :: epow(:, :)   ! e_k**j, (m, 0:NTAB + CHUNK)
         real(dp), allocatable :: em1pow(:, :) ! e_k**j - 1, (m, 0:NTAB)
+        real(dp), allocatable :: ebig(:, :), embig(:, :) ! e_k**(NTAB h), minus 1, (m, 0:n/NTAB)
         real(dp), allocatable :: te(:, :)     ! e_k**j, (0:NTAB + CHUNK, m)
         integer, allocatable :: kfirst(:)     ! first arm with e_k**j >= NEGLIGIBLE, (0:NTAB)
         real(dp), allocatable :: xp(:, :, :)  ! E**(2**i) - I, (0:m, 0:m, 0:nb-1)
@@ -162,6 +173,7 @@ module pyfric_prony_runs
         real(dp), allocatable :: cdec(:), pdec(:)   ! e_k and p_k for the recursions, 0-padded to whole vectors
         real(dp), allocatable :: fz(:), wz(:) ! FZ, WZ (n + CHUNK, zero beyond n)
         real(dp), allocatable :: bsmin(:), asmin(:)   ! the contact chunks' bounds (n + CHUNK)
+        real(dp), allocatable :: bsgrp(:), asgrp(:)   ! the same over GROUP chunks (n + CHUNK)
         real(dp), allocatable :: pf(:, :), pfs(:, :)  ! prefix sums of FZ, FZ*slope (2, 0:n)
     end type speed_tables
 
@@ -250,12 +262,12 @@ contains
     end subroutine r_at
 
     !> Upper bounds of W(j) = sum_k cw_k e_k**j over j = j0 - 1 .. j0 +
-    !> CHUNK - 2 and of F(j) = sum_k cg_k e_k**j over j = j0 .. j0 + CHUNK -
-    !> 1: each term is monotone in j, so at most the larger of its values
-    !> at the ends (sums in a fixed order).
-    pure subroutine chunk_bounds(tb, j0, cw, cg, ubw, ubf)
+    !> width - 2 and of F(j) = sum_k cg_k e_k**j over j = j0 .. j0 + width -
+    !> 1 (width: CHUNK, or GROUP chunks): each term is monotone in j, so at
+    !> most the larger of its values at the ends (sums in a fixed order).
+    pure subroutine chunk_bounds(tb, j0, width, cw, cg, ubw, ubf)
         type(speed_tables), intent(in) :: tb
-        integer, intent(in) :: j0
+        integer, intent(in) :: j0, width
         real(dp), intent(in) :: cw(:), cg(:)
         real(dp), intent(out) :: ubw, ubf
         real(dp) :: aw(8), af(8)
@@ -267,48 +279,56 @@ contains
         k0 = 1
         do while (k0 + 7 <= m)
             aw = aw + max(cw(k0:k0 + 7) * tb%epow(k0:k0 + 7, j0 - 1), &
-                          cw(k0:k0 + 7) * tb%epow(k0:k0 + 7, j0 + CHUNK - 2))
+                          cw(k0:k0 + 7) * tb%epow(k0:k0 + 7, j0 + width - 2))
             af = af + max(cg(k0:k0 + 7) * tb%epow(k0:k0 + 7, j0), &
-                          cg(k0:k0 + 7) * tb%epow(k0:k0 + 7, j0 + CHUNK - 1))
+                          cg(k0:k0 + 7) * tb%epow(k0:k0 + 7, j0 + width - 1))
             k0 = k0 + 8
         end do
         do k = k0, m
             aw(k - k0 + 1) = aw(k - k0 + 1) + max(cw(k) * tb%epow(k, j0 - 1), &
-                                                  cw(k) * tb%epow(k, j0 + CHUNK - 2))
+                                                  cw(k) * tb%epow(k, j0 + width - 2))
             af(k - k0 + 1) = af(k - k0 + 1) + max(cg(k) * tb%epow(k, j0), &
-                                                  cg(k) * tb%epow(k, j0 + CHUNK - 1))
+                                                  cg(k) * tb%epow(k, j0 + width - 1))
         end do
         ubw = ((aw(1) + aw(5)) + (aw(3) + aw(7))) + ((aw(2) + aw(6)) + (aw(4) + aw(8)))
         ubf = ((af(1) + af(5)) + (af(3) + af(7))) + ((af(2) + af(6)) + (af(4) + af(8)))
     end subroutine chunk_bounds
 
-    !> e_k**len and e_k**len - 1 of every arm, for any len >= 0 (the
-    !> tables up to NTAB), vectorised over the arms.
+    !> e_k**len and e_k**len - 1 of every arm, for any 0 <= len <= n (the
+    !> tables up to NTAB; past them len = NTAB h + l from the tables of
+    !> the multiples of NTAB, e**len - 1 = (e**(NTAB h) - 1) + (e**l - 1)
+    !> e**(NTAB h), terms of one sign: full relative accuracy for slow
+    !> arms), vectorised over the arms.  (exp and a scalar expm1 per arm
+    !> here were 3% of the benchmark grid: long contact runs.)
     pure subroutine powers(tb, len, e, em)
         type(speed_tables), intent(in) :: tb
         integer, intent(in) :: len
         real(dp), intent(out) :: e(tb%m), em(tb%m)
+        integer :: h, l
 
         if (len <= NTAB) then
             e = tb%epow(:, len)
             em = tb%em1pow(:, len)
         else
-            e = exp(-real(len, dp) * tb%rate)
-            em = expm1(-real(len, dp) * tb%rate)
+            h = len / NTAB
+            l = len - NTAB * h
+            e = tb%ebig(:, h) * tb%epow(:, l)
+            em = tb%embig(:, h) + tb%em1pow(:, l) * tb%ebig(:, h)
         end if
     end subroutine powers
 
-    !> e_k**len alone (powers without e_k**len - 1, whose expm1 costs
-    !> as much again past the tables).
+    !> e_k**len alone (powers without e_k**len - 1).
     pure subroutine epowers(tb, len, e)
         type(speed_tables), intent(in) :: tb
         integer, intent(in) :: len
         real(dp), intent(out) :: e(tb%m)
+        integer :: h
 
         if (len <= NTAB) then
             e = tb%epow(:, len)
         else
-            e = exp(-real(len, dp) * tb%rate)
+            h = len / NTAB
+            e = tb%ebig(:, h) * tb%epow(:, len - NTAB * h)
         end if
     end subroutine epowers
 
@@ -349,13 +369,16 @@ contains
         end if
         if (.not. allocated(tb%zk)) then
             allocate(tb%gk(m), tb%rate(m), tb%em1(m), tb%q(m), tb%a(m), tb%p(m), tb%w1(m))
+            allocate(tb%cyc(m))
             allocate(tb%epow(m, 0:NTAB + CHUNK), tb%em1pow(m, 0:NTAB), tb%te(0:NTAB + CHUNK, m))
+            allocate(tb%ebig(m, 0:n / NTAB), tb%embig(m, 0:n / NTAB))
             allocate(tb%kfirst(0:NTAB), tb%xp(0:m, 0:m, 0:tb%nb - 1), tb%wt(NTAB + CHUNK, 0:m))
             allocate(tb%xq(0:tb%ms - 1, 0:m, tb%nq), tb%wtmin(NBLOCK, 0:m))
             k = 8 * ((m + 7) / 8)
             allocate(tb%zk(k, 0:(n - 1) / ZSTEP), tb%cz(k, 0:(n - 1) / ZSTEP))
             allocate(tb%rk(k, 0:(n - 1) / ZSTEP + 1), tb%cdec(k), tb%pdec(k))
             allocate(tb%fz(n + CHUNK), tb%wz(n + CHUNK), tb%bsmin(n + CHUNK), tb%asmin(n + CHUNK))
+            allocate(tb%bsgrp(n + CHUNK), tb%asgrp(n + CHUNK))
             allocate(tb%pf(2, 0:n), tb%pfs(2, 0:n))
         end if
         tb%gk = gk
@@ -381,6 +404,9 @@ contains
                 tb%xp(k, k, 0) = -1.0_dp
             end do
         end if
+        ! (per speed, not per case: a scalar expm1 per arm and case was 1%
+        ! of the benchmark grid)
+        tb%cyc = -expm1(-real(n, dp) * tb%rate)
         ! a = 1 - e - q >= 0 with e - 1 = em1 kept accurate.
         tb%a = max(-tb%em1 - tb%q, 0.0_dp)
         ! e**j and e**j - 1 by recurrence: e**j - 1 = (e**(j-1) - 1) +
@@ -394,6 +420,12 @@ contains
         end do
         do j = NTAB + 1, NTAB + CHUNK
             tb%epow(:, j) = tb%epow(:, j - 1) * (1.0_dp + tb%em1)
+        end do
+        ! multiples of NTAB (powers), each from exp and expm1 (rounding
+        ! does not accumulate over the multiples)
+        do j = 0, n / NTAB
+            tb%ebig(:, j) = exp(-real(NTAB * j, dp) * tb%rate)
+            tb%embig(:, j) = expm1(-real(NTAB * j, dp) * tb%rate)
         end do
         tb%te = transpose(tb%epow)
         do j = 0, NTAB
@@ -536,6 +568,20 @@ contains
             end do
             w = 2 * w
         end do
+        ! windows of GROUP chunks (read only where the group lies within
+        ! the profile), by doubling as above (GROUP a power of 2)
+        tb%bsgrp(1:n) = tb%bsmin(1:n)
+        tb%asgrp(1:n) = tb%asmin(1:n)
+        w = CHUNK
+        do while (w < GROUP * CHUNK)
+            do i = 1, n - 2 * w + 1
+                tb%bsgrp(i) = min(tb%bsgrp(i), tb%bsgrp(i + w))
+                tb%asgrp(i) = min(tb%asgrp(i), tb%asgrp(i + w))
+            end do
+            w = 2 * w
+        end do
+        tb%bsgrp(max(n - GROUP * CHUNK + 2, 1):) = huge(1.0_dp)
+        tb%asgrp(max(n - GROUP * CHUNK + 2, 1):) = huge(1.0_dp)
         call prefix_sums(n, tb%fz(1:n), tb%pf)
         call prefix_sums(n, tb%fz(1:n) * pr%ss(1:n), tb%pfs)
     end subroutine build_tables
@@ -544,10 +590,10 @@ contains
     pure subroutine release_tables(tb)
         type(speed_tables), intent(inout) :: tb
 
-        deallocate(tb%gk, tb%rate, tb%em1, tb%q, tb%a, tb%p, tb%w1, tb%epow, tb%em1pow, &
+        deallocate(tb%gk, tb%rate, tb%em1, tb%q, tb%a, tb%p, tb%w1, tb%cyc, tb%epow, tb%em1pow, tb%ebig, tb%embig, &
                    tb%te, tb%kfirst, tb%xp, tb%xq, tb%wt, tb%wtmin, tb%zk, tb%cz, tb%rk, &
                    tb%cdec, tb%pdec, tb%fz, tb%wz, &
-                   tb%bsmin, tb%asmin, tb%pf, tb%pfs)
+                   tb%bsmin, tb%asmin, tb%bsgrp, tb%asgrp, tb%pf, tb%pfs)
     end subroutine release_tables
 
     !> The pieces of E**len: E**len - I = product of (I + xq(:, :, q)) - I
@@ -707,6 +753,7 @@ contains
             real(dp) :: wacc(CHUNK), facc(CHUNK), marg(CHUNK), fv(CHUNK)
             real(dp) :: g, gw, f, fval, gs, gt, gi, gp, lbm, lbf, ubw, ubf
             integer :: pos(CHUNK), a, j0, jt, nj, nt, jj, k, t, len, lim, j1
+            logical :: streak
 
             ! First step: w linear from the compression before s to g.
             g = d - pr%zs(s)
@@ -736,6 +783,9 @@ contains
             a = s
             jt = 0
             j1 = 0
+            streak = .false.
+            cw(1:m) = tb%w1 * c(1:m)
+            cg(1:m) = tb%gk * c(1:m)
             ! Sites a + j, j = jt + 1, ...: chunks while the contact lasts.
             do
                 j0 = jt + 1
@@ -744,18 +794,35 @@ contains
                     if (j1 > 0) call sum_range(a, c, j1, jt)
                 j1 = 0
                     c(1:m) = c(1:m) * tb%te(NTAB, :)
+                    cw(1:m) = tb%w1 * c(1:m)
+                    cg(1:m) = tb%gk * c(1:m)
                     a = a + NTAB
                     jt = jt - NTAB
                     j0 = j0 - NTAB
                 end if
                 nj = min(CHUNK, n - (a + j0) + 1, NTAB + 1 - j0)
-                cw(1:m) = tb%w1 * c(1:m)
-                cg(1:m) = tb%gk * c(1:m)
+                if (.not. record .and. streak .and. j0 + GROUP * CHUNK - 1 <= NTAB &
+                    .and. a + j0 + GROUP * CHUNK - 1 <= n) then
+                    ! The chunk before passed its bounds: try the next
+                    ! GROUP chunks at once (a bound below each of theirs).
+                    call chunk_bounds(tb, j0, GROUP * CHUNK, cw(1:m), cg(1:m), ubw, ubf)
+                    lbm = (1.0_dp - tb%c1) * d + tb%bsgrp(a + j0) - ubw
+                    lbf = tb%ginf * d + tb%asgrp(a + j0) - ubf
+                    if (lbm > tau .and. lbf > tauf) then
+                        if (j1 == 0) j1 = j0
+                        minmg(2) = min(minmg(2), lbm)
+                        minmf(2) = min(minmf(2), lbf)
+                        ncount = ncount + GROUP * CHUNK
+                        jt = j0 + GROUP * CHUNK - 1
+                        cycle
+                    end if
+                end if
+                streak = .false.
                 if (.not. record) then
                     ! Bounds over the chunk's sites: each arm's term of W and
                     ! F is monotone in j, so it lies between its values at
                     ! the chunk's ends; the rest is tabulated per window.
-                    call chunk_bounds(tb, j0, cw(1:m), cg(1:m), ubw, ubf)
+                    call chunk_bounds(tb, j0, CHUNK, cw(1:m), cg(1:m), ubw, ubf)
                     lbm = (1.0_dp - tb%c1) * d + tb%bsmin(a + j0) - ubw
                     lbf = tb%ginf * d + tb%asmin(a + j0) - ubf
                     if (lbm > tau .and. lbf > tauf) then
@@ -766,6 +833,7 @@ contains
                         minmf(2) = min(minmf(2), lbf)
                         ncount = ncount + nj
                         jt = j0 + nj - 1
+                        streak = .true.
                         cycle
                     end if
                 end if
@@ -1016,7 +1084,7 @@ contains
         real(dp), intent(inout) :: t(0:tb%ms - 1, tb%m + 1)     ! workspace
         real(dp) :: ep(0:MAX_STATE - 1), ep1a(0:MAX_STATE - 1), em(0:MAX_ARMS), ep1(MAX_ARMS)
         real(dp) :: tw
-        integer :: ir, len, m, i, j, c, k, nkeep, ms, np, ip, list(40)
+        integer :: ir, len, m, i, j, c, c0, k, nkeep, ms, np, ip, list(40), lenc
 
         m = tb%m
         ms = tb%ms
@@ -1030,6 +1098,7 @@ contains
         y = 0.0_dp
         ep(0:ms - 1) = 0.0_dp
         ep1a(0:ms - 1) = 0.0_dp
+        lenc = 0
         do ir = 1, nrun
             len = runs(ir)
             if (len > 0) then
@@ -1059,6 +1128,13 @@ contains
                     ns = nkeep
                 end if
             else
+                ! After a contact run of lenc sites, T's w row is 0 and the
+                ! rows of the arms with e_k**(lenc - 1) < NEGLIGIBLE are
+                ! below it (|T| <= 1: every step is a convex combination
+                ! or a nonnegative E with rows summing to at most 1): the
+                ! first piece leaves those rows out (c < c0).
+                c0 = 0
+                if (lenc > 0) c0 = tb%kfirst(min(lenc - 1, NTAB))
                 call free_pieces(-len, np, list)
                 do ip = 1, np
                     i = list(ip)
@@ -1068,13 +1144,17 @@ contains
                     do j = 1, ns
                         t(cols(j), j) = t(cols(j), j) + 1.0_dp
                     end do
-                    do c = 0, m
-                        do j = 1, ns
+                    if (ip > 1) c0 = 0
+                    ! (columns outer: a column's sum stays in registers;
+                    ! the same order over c)
+                    do j = 1, ns
+                        do c = c0, m
                             y(:, j) = y(:, j) + tb%xq(:, c, i) * t(c, j)
                         end do
                     end do
                 end do
             end if
+            lenc = len      ! (> 0: the run before the next was a contact run)
         end do
     end subroutine pass_derivatives
 
