@@ -284,6 +284,22 @@ def _velocity_rates(z0, dx, periodic, velocity, material, mode):
     return ratio, decay, xi, heated
 
 
+def _friction_of_totals(fn, fxs, nc, s2):
+    """(F_x, N_cont, in contact, mu, gradz_cont) from a kernel's per-case sums.
+
+    F_x = |sum f s| (eq 20), mu = F_x/F_N and gradz_cont = sqrt(s2/N_cont)
+    (eq 23), NaN where a case has no contact (docs/model.md section 3).
+    Shared by the Kelvin and the Prony chains.
+    """
+    fx = np.abs(fxs)
+    nc = np.asarray(nc, dtype=np.int64)
+    touching = nc > 0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mu = np.where(touching & (fn > 0), fx / fn, np.nan)
+        slope = np.where(touching, np.sqrt(s2 / np.maximum(nc, 1)), np.nan)
+    return fx, nc, touching, mu, slope
+
+
 def _run_lanes(z0, dx, periodic, velocity, d, lane_v, material, mode, rates=None):
     """Kernel totals for lanes (d[l], velocity[lane_v[l] - 1]).
 
@@ -309,12 +325,8 @@ def _run_lanes(z0, dx, periodic, velocity, d, lane_v, material, mode, rates=None
             **args, nr=ratio.shape[0], ratio=ratio, decay=decay, xi=xi, heated=heated)
     if status != 0:
         raise _v.status_error("chain_lanes", status)
-    fx = np.abs(fxs)
-    nc = np.asarray(nc, dtype=np.int64)
-    touching = nc > 0
+    fx, nc, touching, mu, slope = _friction_of_totals(fn, fxs, nc, s2)
     with np.errstate(invalid="ignore", divide="ignore"):
-        mu = np.where(touching & (fn > 0), fx / fn, np.nan)
-        slope = np.where(touching, np.sqrt(s2 / np.maximum(nc, 1)), np.nan)
         if mode == "none":
             dt_mean = np.zeros_like(fn)
             dt_max = np.zeros_like(fn)

@@ -26,7 +26,8 @@ import numpy as np
 from . import _validate as _v
 from ._kernels import prony_grid as _prony_grid
 from ._kernels import prony_profile as _prony_profile
-from .contact import SteadyProfile, SteadyState, _check_profile, _grid_axis, _indentation_axis
+from .contact import (SteadyProfile, SteadyState, _check_profile, _friction_of_totals,
+                      _grid_axis, _indentation_axis)
 from .prony import PronyMaterial
 
 __all__ = ["steady_state", "steady_profile"]
@@ -95,12 +96,7 @@ def steady_state(profile, dx, indentation, velocity, material, *, periodic=True,
             f"d = {d[i]:.6g} m, v0 = {v[j]:.6g} m/s" for i, j in bad))
     if status != 0:
         raise _v.status_error("prony_grid", status)
-    fx = np.abs(fxs)
-    nc = np.asarray(nc, dtype=np.int64)
-    touching = nc > 0
-    with np.errstate(invalid="ignore", divide="ignore"):
-        mu = np.where(touching & (fn > 0), fx / fn, np.nan)
-        slope = np.where(touching, np.sqrt(s2 / np.maximum(nc, 1)), np.nan)
+    fx, nc, _, mu, slope = _friction_of_totals(fn, fxs, nc, s2)
     zeros = np.zeros_like(fn)
     return SteadyState(
         indentation=d, velocity=v, normal_force=np.ascontiguousarray(fn),

@@ -104,7 +104,9 @@ MUTANTS = [
            "if (periodic) i0 = modulo(deepest_site(n, z0) - 2, n) + 1",
            "one-pass sweep starts at the deepest site's neighbour i0-1"),
     Mutant("slope-cont-over-all-sites", "pyfric/contact.py",
-           "np.sqrt(s2 / np.maximum(nc, 1))", "np.sqrt(s2 / z0.size)",
+           "    fx, nc, touching, mu, slope = _friction_of_totals(fn, fxs, nc, s2)\n",
+           "    fx, nc, touching, mu, slope = _friction_of_totals(fn, fxs, nc, s2)\n"
+           "    slope = np.where(touching, np.sqrt(s2 / z0.size), np.nan)\n",
            "contact_rms_slope (eq 23) averaged over all sites, not the contact sites"),
     # --- the chain: signs, factors, the clip, the decay --------------------
     Mutant("iso-damper-sign", CHAIN,
